@@ -25,13 +25,21 @@ Eigen::Matrix3d frame_of(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   return m;
 }
 
+Eigen::Vector3d given_hint(void* context) { return *static_cast<const Eigen::Vector3d*>(context); }
+
 }  // namespace
 
 LegIkResult solve_leg_ik(const LegPose& pose, const Eigen::Vector3d& target_world_m,
                          const Eigen::Vector3d& bend_axis_hint_world) {
+  assert(bend_axis_hint_world.allFinite());
+  Eigen::Vector3d hint = bend_axis_hint_world;
+  return solve_leg_ik(pose, target_world_m, &given_hint, &hint);
+}
+
+LegIkResult solve_leg_ik(const LegPose& pose, const Eigen::Vector3d& target_world_m,
+                         Eigen::Vector3d (*bend_axis_hint)(void* context), void* context) {
   assert(pose.hip_world_m.allFinite() && pose.knee_world_m.allFinite() &&
-         pose.ankle_world_m.allFinite() && target_world_m.allFinite() &&
-         bend_axis_hint_world.allFinite());
+         pose.ankle_world_m.allFinite() && target_world_m.allFinite());
   LegIkResult out;
   out.hip_global = pose.hip_global;
   out.knee_global = pose.knee_global;
@@ -100,6 +108,8 @@ LegIkResult solve_leg_ik(const LegPose& pose, const Eigen::Vector3d& target_worl
   if (cross_old_norm > kRelativeTolerance * l_up * l_down) {
     hinge_old = cross_old / cross_old_norm;
   } else {
+    const Eigen::Vector3d bend_axis_hint_world = bend_axis_hint(context);
+    assert(bend_axis_hint_world.allFinite());
     const Eigen::Vector3d h = bend_axis_hint_world - bend_axis_hint_world.dot(thigh_dir_old) * thigh_dir_old;
     hinge_old = normalized_or(h, kRelativeTolerance * std::max(bend_axis_hint_world.norm(), kTinyLength),
                               thigh_dir_old.unitOrthogonal());

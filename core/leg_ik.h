@@ -55,4 +55,11 @@ struct LegIkResult {
 LegIkResult solve_leg_ik(const LegPose& pose, const Eigen::Vector3d& target_world_m,
                          const Eigen::Vector3d& bend_axis_hint_world = Eigen::Vector3d::Zero());
 
+// The same with the hint computed only when it is read, by bend_axis_hint(context): for a
+// pose whose thigh and shin are parallel (the straight leg above), which real clips almost
+// never have. For a caller whose hint is costly (retargeting sums one over the whole source
+// clip). Same result as the overload above given the value the function returns.
+LegIkResult solve_leg_ik(const LegPose& pose, const Eigen::Vector3d& target_world_m,
+                         Eigen::Vector3d (*bend_axis_hint)(void* context), void* context);
+
 }  // namespace footfall::core

@@ -12,13 +12,72 @@ namespace {
 // about 30 instructions a call here.
 double horizontal_norm(const Eigen::Vector3d& v) { return std::sqrt(v.x() * v.x() + v.z() * v.z()); }
 
+// One joint's world positions over the frames, wherever they are stored: frame f at
+// base[f * stride]. A GlobalPoses joint has stride num_joints, a JointTracks slot
+// num_slots(); measure() reads only through these, so both give the same values.
+struct Track {
+  const Eigen::Vector3d* base = nullptr;
+  size_t stride = 0;
+  bool valid() const { return base != nullptr; }
+  const Eigen::Vector3d& at(int frame) const { return base[static_cast<size_t>(frame) * stride]; }
+};
+
+// The joints measure() reads of one clip: the foot points (invalid where the joint is -1)
+// and the pelvis.
+struct ClipTracks {
+  int num_frames = 0;
+  std::array<std::array<Track, kNumFootPoints>, kNumFeet> foot{};
+  Track pelvis;
+};
+
+ClipTracks tracks_of(const GlobalPoses& poses, const FootPointJoints& joints, int pelvis) {
+  ClipTracks out;
+  out.num_frames = poses.num_frames;
+  const size_t stride = static_cast<size_t>(poses.num_joints);
+  auto track = [&](int joint) {
+    Track t;
+    if (joint >= 0 && joint < poses.num_joints && !poses.positions.empty()) {
+      t.base = poses.positions.data() + joint;
+      t.stride = stride;
+    }
+    return t;
+  };
+  for (size_t fi = 0; fi < kNumFeet; ++fi) {
+    for (size_t pi = 0; pi < kNumFootPoints; ++pi) out.foot[fi][pi] = track(joints[fi][pi]);
+  }
+  out.pelvis = track(pelvis);
+  return out;
+}
+
+ClipTracks tracks_of(const JointTracks& tracks, const FootPointJoints& joints, int pelvis) {
+  ClipTracks out;
+  out.num_frames = tracks.num_frames;
+  const size_t stride = static_cast<size_t>(tracks.num_slots());
+  auto track = [&](int joint) {
+    Track t;
+    if (joint < 0) return t;
+    const int slot = tracks.slot(joint);
+    assert(slot >= 0 && "the tracks lack a joint the metrics read (metric_joints)");
+    if (slot >= 0 && !tracks.positions.empty()) {
+      t.base = tracks.positions.data() + slot;
+      t.stride = stride;
+    }
+    return t;
+  };
+  for (size_t fi = 0; fi < kNumFeet; ++fi) {
+    for (size_t pi = 0; pi < kNumFootPoints; ++pi) out.foot[fi][pi] = track(joints[fi][pi]);
+  }
+  out.pelvis = track(pelvis);
+  return out;
+}
+
 // joint_velocity (core/contacts.h) with the same arithmetic, inlined into the frame loop.
-inline Eigen::Vector3d velocity(const GlobalPoses& poses, int joint, int frame, double frame_time_s,
+inline Eigen::Vector3d velocity(const Track& track, int num_frames, int frame, double frame_time_s,
                                 int half_window_frames) {
   const int a = std::max(0, frame - half_window_frames);
-  const int b = std::min(poses.num_frames - 1, frame + half_window_frames);
+  const int b = std::min(num_frames - 1, frame + half_window_frames);
   if (b <= a) return Eigen::Vector3d::Zero();
-  return (poses.position(b, joint) - poses.position(a, joint)) / (static_cast<double>(b - a) * frame_time_s);
+  return (track.at(b) - track.at(a)) / (static_cast<double>(b - a) * frame_time_s);
 }
 
 FlagStats flag_stats(int frames, int num_frames) {
@@ -30,12 +89,12 @@ FlagStats flag_stats(int frames, int num_frames) {
 
 // Horizontal path length of a joint, sampled every stride frames (and at the last frame),
 // so that millimetre jitter between neighbouring frames does not add up.
-double horizontal_path_m(const GlobalPoses& poses, int joint, int stride) {
+double horizontal_path_m(const Track& track, int num_frames, int stride) {
   double length = 0.0;
   int prev = 0;
-  for (int f = stride; prev < poses.num_frames - 1; f += stride) {
-    const int cur = std::min(f, poses.num_frames - 1);
-    length += horizontal_norm(poses.position(cur, joint) - poses.position(prev, joint));
+  for (int f = stride; prev < num_frames - 1; f += stride) {
+    const int cur = std::min(f, num_frames - 1);
+    length += horizontal_norm(track.at(cur) - track.at(prev));
     prev = cur;
   }
   return length;
@@ -45,8 +104,8 @@ double horizontal_path_m(const GlobalPoses& poses, int joint, int stride) {
 // target), the source it is compared with, and the contact level of every point in the
 // judged clip's world (scaled for a target).
 struct Judgement {
-  const GlobalPoses* source = nullptr;
-  const GlobalPoses* judged = nullptr;
+  ClipTracks source;
+  ClipTracks judged;
   const FootContacts* contacts = nullptr;
   double scale = 1.0;
   bool against_source = false;  // true: expected values follow the scaled source per frame
@@ -62,14 +121,13 @@ struct PhysDiffSums {
 };
 
 PublishedMeasures published_measures(const Judgement& j, double frame_time_s, const MetricThresholds& t,
-                                     const PhysDiffSums& sums) {
+                                     const PhysDiffSums& sums, MetricsScratch* scratch) {
   PublishedMeasures out;
-  const GlobalPoses& poses = *j.judged;
-  const FootPointJoints& joints = j.contacts->joints;
+  const ClipTracks& poses = j.judged;
   const int n = poses.num_frames;
   if (n == 0) return out;
   auto height = [&](int f, int foot, int p) {
-    return poses.position(f, joints[static_cast<size_t>(foot)][static_cast<size_t>(p)]).y() -
+    return poses.foot[static_cast<size_t>(foot)][static_cast<size_t>(p)].at(f).y() -
            j.level_m[static_cast<size_t>(foot)][static_cast<size_t>(p)];
   };
 
@@ -86,16 +144,17 @@ PublishedMeasures published_measures(const Judgement& j, double frame_time_s, co
 
     // GMD foot-skating ratio on the toe joint (SMPL's "foot" joint), or the ankle.
     const int window = std::max(1, static_cast<int>(std::lround(t.skating_window_s / frame_time_s)));
-    std::vector<double> speed(static_cast<size_t>(pairs));
-    std::vector<std::uint8_t> skating(static_cast<size_t>(pairs), 0);
+    std::vector<double>& speed = scratch->speed_m_s;
+    std::vector<std::uint8_t>& skating = scratch->skating;
+    speed.resize(static_cast<size_t>(pairs));
+    skating.assign(static_cast<size_t>(pairs), 0);
     for (int foot = 0; foot < kNumFeet; ++foot) {
-      const auto& fj = joints[static_cast<size_t>(foot)];
-      const int p = fj[1] >= 0 ? 1 : 0;
-      const int joint = fj[static_cast<size_t>(p)];
-      if (joint < 0) continue;
+      const auto& fj = poses.foot[static_cast<size_t>(foot)];
+      const int p = fj[1].valid() ? 1 : 0;
+      const Track& joint = fj[static_cast<size_t>(p)];
+      if (!joint.valid()) continue;
       for (int i = 0; i < pairs; ++i) {
-        speed[static_cast<size_t>(i)] =
-            horizontal_norm(poses.position(i + 1, joint) - poses.position(i, joint)) / frame_time_s;
+        speed[static_cast<size_t>(i)] = horizontal_norm(joint.at(i + 1) - joint.at(i)) / frame_time_s;
       }
       for (int i = 0; i < pairs; ++i) {
         if (height(i, foot, p) >= t.skating_height_m || height(i + 1, foot, p) >= t.skating_height_m) continue;
@@ -118,12 +177,12 @@ PublishedMeasures published_measures(const Judgement& j, double frame_time_s, co
 }
 
 // Into *out, reusing its storage; every field is overwritten.
-void measure(const Judgement& j, int pelvis, double frame_time_s, const MetricThresholds& t, ClipMetrics* out) {
+void measure(const Judgement& j, double frame_time_s, const MetricThresholds& t, ClipMetrics* out,
+             MetricsScratch* scratch) {
   assert(frame_time_s > 0.0);
-  const GlobalPoses& src = *j.source;
-  const GlobalPoses& dst = *j.judged;
+  const ClipTracks& src = j.source;
+  const ClipTracks& dst = j.judged;
   const FootContacts& contacts = *j.contacts;
-  const FootPointJoints& joints = contacts.joints;
   const int n = dst.num_frames;
   assert(src.num_frames == n && contacts.num_frames == n);
 
@@ -139,9 +198,14 @@ void measure(const Judgement& j, int pelvis, double frame_time_s, const MetricTh
   const int k = velocity_half_window_frames(t.velocity_half_window_s, frame_time_s);
   const double s = j.scale;
 
-  std::vector<double> pen, flo, sli, dri;
-  pen.reserve(static_cast<size_t>(n));
-  dri.reserve(static_cast<size_t>(n));
+  std::vector<double>& pen = scratch->penetration_m;
+  std::vector<double>& flo = scratch->floating_m;
+  std::vector<double>& sli = scratch->sliding_m_s;
+  std::vector<double>& dri = scratch->drift_m;
+  for (std::vector<double>* v : {&pen, &flo, &sli, &dri}) {
+    v->clear();
+    v->reserve(static_cast<size_t>(n));
+  }
   int n_pen = 0, n_flo = 0, n_sli = 0, n_dri = 0, n_dis = 0;
   PhysDiffSums physdiff;
   const double tol = t.physdiff_tolerance_m;
@@ -158,25 +222,25 @@ void measure(const Judgement& j, int pelvis, double frame_time_s, const MetricTh
       double foot_slide = std::numeric_limits<double>::infinity();
       for (int p = 0; p < kNumFootPoints; ++p) {
         const size_t pi = static_cast<size_t>(p);
-        const int joint = joints[fi][pi];
-        if (joint < 0) continue;
-        const double y = dst.position(f, joint).y();
+        const Track& joint = dst.foot[fi][pi];
+        if (!joint.valid()) continue;
+        const double y = joint.at(f).y();
         const double level = j.level_m[fi][pi];
         lowest = std::min(lowest, y - level);
-        if (f > 0 && !(dst.position(f - 1, joint).y() - level > tol || y - level > tol)) {
-          skate_sum += horizontal_norm(dst.position(f, joint) - dst.position(f - 1, joint));
+        if (f > 0 && !(joint.at(f - 1).y() - level > tol || y - level > tol)) {
+          skate_sum += horizontal_norm(joint.at(f) - joint.at(f - 1));
           ++skate_count;
         }
         // Expected height this frame: the target's contact level plus the source's lift above
         // its own contact level, scaled; for a source on its own, the contact level.
         const double expected =
-            j.against_source ? level + s * (src.position(f, joint).y() - contacts.contact_height_m[fi][pi]) : level;
+            j.against_source ? level + s * (src.foot[fi][pi].at(f).y() - contacts.contact_height_m[fi][pi]) : level;
         q.penetration_m = std::max(q.penetration_m, std::min(expected, level) - y);
         if (!contacts.point(f, foot, p)) continue;
         any_contact = true;
         foot_float = std::min(foot_float, y - expected);
-        Eigen::Vector3d v = velocity(dst, joint, f, frame_time_s, k);
-        if (j.against_source) v -= s * velocity(src, joint, f, frame_time_s, k);
+        Eigen::Vector3d v = velocity(joint, n, f, frame_time_s, k);
+        if (j.against_source) v -= s * velocity(src.foot[fi][pi], n, f, frame_time_s, k);
         foot_slide = std::min(foot_slide, horizontal_norm(v));
       }
       if (std::isfinite(foot_float)) q.floating_m = std::max(q.floating_m, foot_float);
@@ -188,8 +252,8 @@ void measure(const Judgement& j, int pelvis, double frame_time_s, const MetricTh
     }
     if (skate_count > 0) physdiff.skate_m += skate_sum / skate_count;
     if (j.against_source) {
-      const Eigen::Vector3d moved = dst.position(f, pelvis) - dst.position(0, pelvis);
-      const Eigen::Vector3d expected = s * (src.position(f, pelvis) - src.position(0, pelvis));
+      const Eigen::Vector3d moved = dst.pelvis.at(f) - dst.pelvis.at(0);
+      const Eigen::Vector3d expected = s * (src.pelvis.at(f) - src.pelvis.at(0));
       q.drift_m = horizontal_norm(moved - expected);
       dri.push_back(q.drift_m);
     }
@@ -217,44 +281,76 @@ void measure(const Judgement& j, int pelvis, double frame_time_s, const MetricTh
   m.floating_m = summarise(&flo);
   m.sliding_m_s = summarise(&sli);
   m.drift_m = summarise(&dri);
-  m.published = published_measures(j, frame_time_s, t, physdiff);
+  m.published = published_measures(j, frame_time_s, t, physdiff, scratch);
 
   if (j.against_source && n >= 2) {
     const int stride = std::max(1, static_cast<int>(std::lround(0.1 / frame_time_s)));
     constexpr double kMinPathM = 0.01;
-    const double src_root = horizontal_path_m(src, pelvis, stride);
-    if (src_root >= kMinPathM) m.root_path_ratio = horizontal_path_m(dst, pelvis, stride) / src_root;
+    const double src_root = horizontal_path_m(src.pelvis, n, stride);
+    if (src_root >= kMinPathM) m.root_path_ratio = horizontal_path_m(dst.pelvis, n, stride) / src_root;
     double ratio_sum = 0.0;
     int feet = 0;
-    for (int foot = 0; foot < kNumFeet; ++foot) {
-      const int ankle = joints[static_cast<size_t>(foot)][0];
-      if (ankle < 0) continue;
-      const double src_foot = horizontal_path_m(src, ankle, stride);
+    for (size_t foot = 0; foot < kNumFeet; ++foot) {
+      const Track& ankle = src.foot[foot][0];
+      if (!ankle.valid()) continue;
+      const double src_foot = horizontal_path_m(ankle, n, stride);
       if (src_foot < kMinPathM) continue;
-      ratio_sum += horizontal_path_m(dst, ankle, stride) / src_foot;
+      ratio_sum += horizontal_path_m(dst.foot[foot][0], n, stride) / src_foot;
       ++feet;
     }
     if (feet > 0) m.foot_path_ratio = ratio_sum / feet;
   }
 }
 
+// measure_foot_scale on tracks.
+double foot_scale_of(const ClipTracks& source, const ClipTracks& target, double fallback) {
+  if (source.num_frames == 0 || target.num_frames == 0) return fallback;
+  double sum = 0.0;
+  int feet = 0;
+  for (size_t foot = 0; foot < kNumFeet; ++foot) {
+    const Track& ankle = source.foot[foot][0];
+    const Track& end = source.foot[foot][2].valid() ? source.foot[foot][2] : source.foot[foot][1];
+    const size_t e = source.foot[foot][2].valid() ? 2 : 1;
+    if (!ankle.valid() || !end.valid()) continue;
+    const double src_len = (end.at(0) - ankle.at(0)).norm();
+    if (src_len < 1e-6) continue;
+    sum += (target.foot[foot][e].at(0) - target.foot[foot][0].at(0)).norm() / src_len;
+    ++feet;
+  }
+  return feet > 0 ? sum / feet : fallback;
+}
+
+// measure_retarget_into on tracks of either layout.
+void measure_against(const ClipTracks& source, const FootContacts& source_contacts, const ClipTracks& target,
+                     double frame_time_s, const RetargetReference& reference, const MetricThresholds& thresholds,
+                     ClipMetrics* out, MetricsScratch* scratch) {
+  MetricsScratch local;
+  if (scratch == nullptr) scratch = &local;
+  assert(source.num_frames == target.num_frames);
+  assert(reference.scale > 0.0);
+  Judgement j;
+  j.source = source;
+  j.judged = target;
+  j.contacts = &source_contacts;
+  j.scale = reference.scale;
+  j.against_source = true;
+  const double g = reference.ground_height_m;
+  const double floor_s = source_contacts.floor_height_m;
+  const double floor_t = g + reference.scale * (floor_s - g);
+  const double foot_scale = reference.foot_scale ? *reference.foot_scale : foot_scale_of(source, target, reference.scale);
+  for (size_t fi = 0; fi < kNumFeet; ++fi) {
+    for (size_t pi = 0; pi < kNumFootPoints; ++pi) {
+      j.level_m[fi][pi] = floor_t + foot_scale * (source_contacts.contact_height_m[fi][pi] - floor_s);
+    }
+  }
+  measure(j, frame_time_s, thresholds, out, scratch);
+}
+
 }  // namespace
 
 double measure_foot_scale(const GlobalPoses& source, const GlobalPoses& target, const FootPointJoints& joints,
                           double fallback) {
-  if (source.num_frames == 0 || target.num_frames == 0) return fallback;
-  double sum = 0.0;
-  int feet = 0;
-  for (const auto& fj : joints) {
-    const int ankle = fj[0];
-    const int end = fj[2] >= 0 ? fj[2] : fj[1];
-    if (ankle < 0 || end < 0) continue;
-    const double src_len = (source.position(0, end) - source.position(0, ankle)).norm();
-    if (src_len < 1e-6) continue;
-    sum += (target.position(0, end) - target.position(0, ankle)).norm() / src_len;
-    ++feet;
-  }
-  return feet > 0 ? sum / feet : fallback;
+  return foot_scale_of(tracks_of(source, joints, -1), tracks_of(target, joints, -1), fallback);
 }
 
 QuantityStats summarise(std::vector<double>* samples) {
@@ -286,13 +382,14 @@ ClipMetrics measure_source(const GlobalPoses& source, double frame_time_s, const
                            double floor_height_m, const MetricThresholds& thresholds) {
   const FootContacts contacts = detect_contacts(source, frame_time_s, legs, floor_height_m, thresholds);
   Judgement j;
-  j.source = &source;
-  j.judged = &source;
+  j.source = tracks_of(source, contacts.joints, 0);
+  j.judged = j.source;
   j.contacts = &contacts;
   j.against_source = false;
   j.level_m = contacts.contact_height_m;
   ClipMetrics m;
-  measure(j, 0, frame_time_s, thresholds, &m);
+  MetricsScratch scratch;
+  measure(j, frame_time_s, thresholds, &m, &scratch);
   return m;
 }
 
@@ -318,27 +415,20 @@ std::vector<int> metric_joints(const FootContacts& source_contacts, int pelvis) 
 void measure_retarget_into(const GlobalPoses& source, const FootContacts& source_contacts,
                            const GlobalPoses& target, double frame_time_s, int pelvis,
                            const RetargetReference& reference, const MetricThresholds& thresholds,
-                           ClipMetrics* out) {
-  assert(source.num_frames == target.num_frames && source.num_joints == target.num_joints);
-  assert(reference.scale > 0.0);
-  Judgement j;
-  j.source = &source;
-  j.judged = &target;
-  j.contacts = &source_contacts;
-  j.scale = reference.scale;
-  j.against_source = true;
-  const double g = reference.ground_height_m;
-  const double floor_s = source_contacts.floor_height_m;
-  const double floor_t = g + reference.scale * (floor_s - g);
-  const double foot_scale = reference.foot_scale ? *reference.foot_scale
-                                                 : measure_foot_scale(source, target, source_contacts.joints,
-                                                                      reference.scale);
-  for (size_t fi = 0; fi < kNumFeet; ++fi) {
-    for (size_t pi = 0; pi < kNumFootPoints; ++pi) {
-      j.level_m[fi][pi] = floor_t + foot_scale * (source_contacts.contact_height_m[fi][pi] - floor_s);
-    }
-  }
-  measure(j, pelvis, frame_time_s, thresholds, out);
+                           ClipMetrics* out, MetricsScratch* scratch) {
+  assert(source.num_joints == target.num_joints);
+  measure_against(tracks_of(source, source_contacts.joints, pelvis), source_contacts,
+                  tracks_of(target, source_contacts.joints, pelvis), frame_time_s, reference, thresholds, out,
+                  scratch);
+}
+
+void measure_retarget_into(const JointTracks& source, const FootContacts& source_contacts,
+                           const JointTracks& target, double frame_time_s, int pelvis,
+                           const RetargetReference& reference, const MetricThresholds& thresholds,
+                           ClipMetrics* out, MetricsScratch* scratch) {
+  measure_against(tracks_of(source, source_contacts.joints, pelvis), source_contacts,
+                  tracks_of(target, source_contacts.joints, pelvis), frame_time_s, reference, thresholds, out,
+                  scratch);
 }
 
 }  // namespace footfall::core

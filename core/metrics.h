@@ -19,6 +19,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <optional>
 #include <vector>
 
@@ -132,15 +133,34 @@ ClipMetrics measure_retarget(const GlobalPoses& source, const FootContacts& sour
                              const RetargetReference& reference,
                              const MetricThresholds& thresholds = {});
 
+// Caller-owned scratch for measure_retarget_into: sample buffers kept between calls, so a
+// warm worker does not allocate (for a long clip, fresh buffers cost page faults on every
+// call). Contents are meaningless between calls; one per thread.
+struct MetricsScratch {
+  std::vector<double> penetration_m, floating_m, sliding_m_s, drift_m;
+  std::vector<double> speed_m_s;
+  std::vector<std::uint8_t> skating;
+};
+
 // measure_retarget into a caller-owned result whose storage is reused (a worker measuring
 // many targets). Every field of *out is overwritten; the result equals measure_retarget's.
+// scratch may be null.
 void measure_retarget_into(const GlobalPoses& source, const FootContacts& source_contacts,
                            const GlobalPoses& target, double frame_time_s, int pelvis,
                            const RetargetReference& reference, const MetricThresholds& thresholds,
-                           ClipMetrics* out);
+                           ClipMetrics* out, MetricsScratch* scratch = nullptr);
+// The same from packed tracks (core/kinematics.h) of both clips, which must hold at least
+// metric_joints(source_contacts, pelvis) (asserted): the same values, so the same result bit
+// for bit, with a pass over the frames that reads a few hundred contiguous bytes per frame
+// instead of scattered lines of whole-skeleton poses. The fast path for a clip beyond cache:
+// retarget_into returns the target's tracks, gather_tracks the source's once per clip.
+void measure_retarget_into(const JointTracks& source, const FootContacts& source_contacts,
+                           const JointTracks& target, double frame_time_s, int pelvis,
+                           const RetargetReference& reference, const MetricThresholds& thresholds,
+                           ClipMetrics* out, MetricsScratch* scratch = nullptr);
 
 // The joints of the target that measure_retarget reads: the pelvis and the source's foot
-// points. Only these need forward kinematics (forward_kinematics_subset).
+// points. Only these need forward kinematics (forward_kinematics_tracks).
 std::vector<int> metric_joints(const FootContacts& source_contacts, int pelvis);
 
 // Statistics of samples (reordered). Empty input gives all zeros.

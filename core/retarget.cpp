@@ -292,10 +292,11 @@ namespace {
 // Hinge hint per leg, in the hip joint's frame: the source's mean thigh x shin, weighted
 // by how much the knee bends. Used only where a copied leg is straight.
 std::array<Eigen::Vector3d, 2> hinge_hints_local(const Motion& source, const LegChains& legs) {
+  // One pass over the frames for both legs (each side's sum still adds its frames in order).
   std::array<Eigen::Vector3d, 2> hinge_local{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
-  for (size_t side = 0; side < 2; ++side) {
-    const LegChain& leg = legs.legs[side];
-    for (int f = 0; f < source.num_frames; ++f) {
+  for (int f = 0; f < source.num_frames; ++f) {
+    for (size_t side = 0; side < 2; ++side) {
+      const LegChain& leg = legs.legs[side];
       const Eigen::Vector3d& thigh = source.translation(f, leg.knee);
       const Eigen::Vector3d shin = source.rotation(f, leg.knee) * source.translation(f, leg.ankle);
       hinge_local[side] += thigh.cross(shin);
@@ -304,12 +305,34 @@ std::array<Eigen::Vector3d, 2> hinge_hints_local(const Motion& source, const Leg
   return hinge_local;
 }
 
+// hinge_hints_local of a source, computed on first use. Only a leg that the copy leaves
+// straight reads its hint (bend_hint_used), which real clips almost never have, while the
+// sum is a pass over the whole source motion: beyond cache, scattered lines of every frame.
+// One per call (not shared between threads).
+class HingeHints {
+ public:
+  HingeHints(const Motion& source, const LegChains& legs) : source_(source), legs_(legs) {}
+  const Eigen::Vector3d& operator[](size_t side) {
+    if (!ready_) {
+      value_ = hinge_hints_local(source_, legs_);
+      ready_ = true;
+    }
+    return value_[side];
+  }
+
+ private:
+  const Motion& source_;
+  const LegChains& legs_;
+  bool ready_ = false;
+  std::array<Eigen::Vector3d, 2> value_{};
+};
+
 // Step d for one leg in one frame. leg_vector_src: the source's ankle - hip (world);
 // tgt_pos / tgt_rot the target's globals (after steps a and c) from partial_fk over a
 // closure holding the leg; q: the frame's local rotations of the target, whose hip and
 // knee entries are set.
-LegFrameState solve_leg_frame(const Skeleton& target, const LegChain& leg, double scale,
-                              const Eigen::Vector3d& hinge_local, const Eigen::Vector3d& leg_vector_src,
+LegFrameState solve_leg_frame(const Skeleton& target, const LegChain& leg, size_t side, double scale,
+                              HingeHints& hinge_local, const Eigen::Vector3d& leg_vector_src,
                               const Eigen::Vector3d* tgt_pos, const Eigen::Quaterniond* tgt_rot,
                               Eigen::Quaterniond* q) {
   const size_t hip = static_cast<size_t>(leg.hip), knee = static_cast<size_t>(leg.knee),
@@ -322,7 +345,19 @@ LegFrameState solve_leg_frame(const Skeleton& target, const LegChain& leg, doubl
   pose.ankle_world_m = tgt_pos[ankle];
   pose.hip_global = tgt_rot[hip];
   pose.knee_global = tgt_rot[knee];
-  const LegIkResult ik = solve_leg_ik(pose, target_ankle, tgt_rot[hip] * hinge_local);
+  // The hint in world space, computed only if the solver reads it (a straight leg).
+  struct Hint {
+    HingeHints* hints;
+    size_t side;
+    const Eigen::Quaterniond* hip_rot;
+  } hint{&hinge_local, side, &tgt_rot[hip]};
+  const LegIkResult ik = solve_leg_ik(
+      pose, target_ankle,
+      [](void* context) {
+        Hint& h = *static_cast<Hint*>(context);
+        return Eigen::Vector3d(*h.hip_rot * (*h.hints)[h.side]);
+      },
+      &hint);
   const int parent = target.joints[hip].parent;
   const Eigen::Quaterniond parent_rot =
       parent >= 0 ? tgt_rot[static_cast<size_t>(parent)] : Eigen::Quaterniond::Identity();
@@ -346,7 +381,7 @@ std::vector<std::array<LegFrameState, 2>> solve_leg_vectors(const Skeleton& sour
   const int n = target.num_joints();
   std::vector<std::array<LegFrameState, 2>> states(static_cast<size_t>(m.num_frames));
   const std::vector<int> joints = ancestor_closure(target, std::array<int, 2>{legs.left().ankle, legs.right().ankle});
-  const std::array<Eigen::Vector3d, 2> hinge_local = hinge_hints_local(source, legs);
+  HingeHints hinge_local(source, legs);
 
   std::vector<Eigen::Vector3d> src_pos(static_cast<size_t>(n)), tgt_pos(static_cast<size_t>(n));
   std::vector<Eigen::Quaterniond> src_rot(static_cast<size_t>(n)), tgt_rot(static_cast<size_t>(n));
@@ -358,7 +393,7 @@ std::vector<std::array<LegFrameState, 2>> solve_leg_vectors(const Skeleton& sour
       const LegChain& leg = legs.legs[side];
       const Eigen::Vector3d leg_vector_src = src_pos[static_cast<size_t>(leg.ankle)] - src_pos[static_cast<size_t>(leg.hip)];
       states[static_cast<size_t>(f)][side] =
-          solve_leg_frame(target, leg, scale, hinge_local[side], leg_vector_src, tgt_pos.data(), tgt_rot.data(), q);
+          solve_leg_frame(target, leg, side, scale, hinge_local, leg_vector_src, tgt_pos.data(), tgt_rot.data(), q);
     }
   }
   return states;
@@ -442,13 +477,15 @@ std::vector<int> leg_subtree(const Skeleton& s, const std::vector<int>& closure,
 // (copier: frames [0, copied_frames) already copied; scaler built on them), so a clip far
 // beyond cache is streamed from memory once, not once per step; every frame's values are
 // those of the steps run one after another (each frame depends only on its own data).
-// pose_closure (ascending ancestor closure) / poses: see retarget_into; poses may be null.
+// pose_closure (ascending ancestor closure of tracks->joints) / tracks: see retarget_into;
+// tracks may be null, else its joints are set.
 constexpr int kBlockFrames = 32;  // ~140 kB of source and target motion for 38 joints: fits L2
 
 double limb_vector_pass(const Skeleton& target, const LegChains& legs, double scale, const RetargetOptions& options,
-                        const LimbVectorSource& src, RotationCopier* copier, int copied_frames, RootScaler* scaler,
+                        const LimbVectorSource& src, HingeHints* hinge, RotationCopier* copier, int copied_frames,
+                        RootScaler* scaler,
                         Motion* motion, std::vector<std::array<LegFrameState, 2>>* states, RetargetScratch* scratch,
-                        const std::vector<int>& pose_closure, GlobalPoses* poses) {
+                        const std::vector<int>& pose_closure, JointTracks* tracks) {
   Motion& m = *motion;
   const int n = target.num_joints();
   const int frames = m.num_frames;
@@ -464,19 +501,20 @@ double limb_vector_pass(const Skeleton& target, const LegChains& legs, double sc
 
   std::vector<Eigen::Vector3d> tgt_pos(static_cast<size_t>(n)), tgt_inc(static_cast<size_t>(n), Eigen::Vector3d::Zero());
   std::vector<Eigen::Quaterniond> tgt_rot(static_cast<size_t>(n));
-  // Pose joints the pass does not compute anyway.
+  // Track joints the pass does not compute anyway.
   std::vector<int> extra_joints;
-  if (poses != nullptr) {
+  size_t slots = 0;
+  if (tracks != nullptr) {
     std::vector<char> done(static_cast<size_t>(n), 0);
     for (int j : ankle_joints) done[static_cast<size_t>(j)] = 1;
     for (int j : leg_joints) done[static_cast<size_t>(j)] = 1;
     for (int j : pose_closure) {
       if (!done[static_cast<size_t>(j)]) extra_joints.push_back(j);
     }
-    poses->num_frames = frames;
-    poses->num_joints = n;
-    poses->positions.resize(static_cast<size_t>(frames) * static_cast<size_t>(n));
-    poses->rotations.resize(static_cast<size_t>(frames) * static_cast<size_t>(n));
+    slots = tracks->joints.size();
+    tracks->num_frames = frames;
+    tracks->positions.resize(static_cast<size_t>(frames) * slots);
+    tracks->rotations.resize(static_cast<size_t>(frames) * slots);
     scratch->pose_increments_m.resize(static_cast<size_t>(frames) * pose_closure.size());
   }
   std::vector<double>& d_source = scratch->source_heights_m;
@@ -516,7 +554,7 @@ double limb_vector_pass(const Skeleton& target, const LegChains& legs, double sc
     for (int j : ankle_joints) fk_joint(j);
     std::array<LegFrameState, 2>& st = (*states)[fu];
     for (size_t side = 0; side < 2; ++side) {  // d
-      st[side] = solve_leg_frame(target, legs.legs[side], scale, src.hinge_local[side], src.leg_vector_m[fu][side],
+      st[side] = solve_leg_frame(target, legs.legs[side], side, scale, *hinge, src.leg_vector_m[fu][side],
                                  tgt_pos.data(), tgt_rot.data(), q);
     }
     for (size_t side = 0; side < 2; ++side) {  // e
@@ -530,14 +568,13 @@ double limb_vector_pass(const Skeleton& target, const LegChains& legs, double sc
     for (int j : leg_joints) fk_joint(j);  // the legs' globals after d and e
     d_source[fu] = src.lowest_toe_y_m[fu] - g;  // f: D and D'
     d_target[fu] = std::min(tgt_pos[lt].y(), tgt_pos[rt].y()) - g;
-    if (poses != nullptr) {
+    if (tracks != nullptr) {
       for (int j : extra_joints) fk_joint(j);
-      Eigen::Quaterniond* rot_out = poses->rotations.data() + poses->index(f, 0);
+      Eigen::Quaterniond* rot_out = tracks->rotations.data() + fu * slots;
+      for (size_t k = 0; k < slots; ++k) rot_out[k] = tgt_rot[static_cast<size_t>(tracks->joints[k])];
       Eigen::Vector3d* inc_out = scratch->pose_increments_m.data() + fu * pose_closure.size();
       for (size_t k = 0; k < pose_closure.size(); ++k) {
-        const size_t ju = static_cast<size_t>(pose_closure[k]);
-        rot_out[ju] = tgt_rot[ju];
-        inc_out[k] = tgt_inc[ju];  // unused for a root
+        inc_out[k] = tgt_inc[static_cast<size_t>(pose_closure[k])];  // unused for a root
       }
     }
   }
@@ -552,19 +589,20 @@ double limb_vector_pass(const Skeleton& target, const LegChains& legs, double sc
     }
   }
   // Joint 0 is the top carrier and has no parent: its translation is world space.
-  // With poses, in the same loop: positions after the delta, added up as partial_fk adds
+  // With tracks, in the same loop: positions after the delta, added up as partial_fk adds
   // them (rotations and increments do not depend on the root's translation).
   for (int f = 0; f < frames; ++f) {
     m.translation(f, 0).y() += delta;
-    if (poses != nullptr) {
+    if (tracks != nullptr) {
       const Eigen::Vector3d* tf = m.translations.data() + m.index(f, 0);
-      Eigen::Vector3d* pos_out = poses->positions.data() + poses->index(f, 0);
       const Eigen::Vector3d* inc = scratch->pose_increments_m.data() + static_cast<size_t>(f) * pose_closure.size();
       for (size_t k = 0; k < pose_closure.size(); ++k) {
-        const int j = pose_closure[k];
-        const int p = target.joints[static_cast<size_t>(j)].parent;
-        pos_out[j] = p < 0 ? tf[j] : Eigen::Vector3d(pos_out[p] + inc[k]);
+        const size_t j = static_cast<size_t>(pose_closure[k]);
+        const int p = target.joints[j].parent;
+        tgt_pos[j] = p < 0 ? tf[j] : Eigen::Vector3d(tgt_pos[static_cast<size_t>(p)] + inc[k]);
       }
+      Eigen::Vector3d* pos_out = tracks->positions.data() + static_cast<size_t>(f) * slots;
+      for (size_t k = 0; k < slots; ++k) pos_out[k] = tgt_pos[static_cast<size_t>(tracks->joints[k])];
     }
   }
   return delta;
@@ -580,7 +618,6 @@ void prepare_limb_vector_source(const Clip& source, const LegChains& legs, LimbV
   LimbVectorSource& src = *out;
   src.num_frames = frames;
   src.root_carriers = find_root_carriers(s, m);
-  src.hinge_local = hinge_hints_local(m, legs);
   src.leg_vector_m.resize(static_cast<size_t>(frames));
   src.ankle_global.resize(static_cast<size_t>(frames));
   src.lowest_toe_y_m.resize(static_cast<size_t>(frames));
@@ -602,36 +639,78 @@ void prepare_limb_vector_source(const Clip& source, const LegChains& legs, LimbV
   }
 }
 
-void prepare_limb_vector_source(const Clip& source, const LegChains& legs, const GlobalPoses& source_poses,
-                                LimbVectorSource* out) {
+namespace {
+
+// prepare_limb_vector_source from globals the caller has: pos(f, k) / rot(f, k) give the
+// global position / rotation in frame f of point k of `points` (hip, ankle, toe point of
+// the left leg, then of the right).
+template <typename Pos, typename Rot>
+void prepare_from_globals(const Clip& source, Pos pos, Rot rot, LimbVectorSource* out) {
   const Motion& m = source.motion;
   const int frames = m.num_frames;
-  assert(source_poses.num_frames == frames && source_poses.num_joints == source.skeleton.num_joints());
   LimbVectorSource& src = *out;
   src.num_frames = frames;
   src.root_carriers = find_root_carriers(source.skeleton, m);
-  src.hinge_local = hinge_hints_local(m, legs);
   src.leg_vector_m.resize(static_cast<size_t>(frames));
   src.ankle_global.resize(static_cast<size_t>(frames));
   src.lowest_toe_y_m.resize(static_cast<size_t>(frames));
-  const int left_toe = toe_point(legs.left());
-  const int right_toe = toe_point(legs.right());
   for (int f = 0; f < frames; ++f) {
     const size_t fu = static_cast<size_t>(f);
-    const Eigen::Vector3d* pos = source_poses.positions.data() + source_poses.index(f, 0);
-    const Eigen::Quaterniond* rot = source_poses.rotations.data() + source_poses.index(f, 0);
     for (size_t side = 0; side < 2; ++side) {
-      const LegChain& leg = legs.legs[side];
-      src.leg_vector_m[fu][side] = pos[leg.ankle] - pos[leg.hip];
-      src.ankle_global[fu][side] = rot[leg.ankle];
+      const int k = 3 * static_cast<int>(side);
+      src.leg_vector_m[fu][side] = pos(f, k + 1) - pos(f, k);
+      src.ankle_global[fu][side] = rot(f, k + 1);
     }
-    src.lowest_toe_y_m[fu] = std::min(pos[left_toe].y(), pos[right_toe].y());
+    src.lowest_toe_y_m[fu] = std::min(pos(f, 2).y(), pos(f, 5).y());
   }
+}
+
+std::array<int, 6> source_points(const LegChains& legs) {
+  return {legs.left().hip, legs.left().ankle, toe_point(legs.left()),
+          legs.right().hip, legs.right().ankle, toe_point(legs.right())};
+}
+
+}  // namespace
+
+std::vector<int> limb_vector_source_joints(const LegChains& legs) {
+  const std::array<int, 6> points = source_points(legs);
+  std::vector<int> out;
+  for (int j : points) {
+    if (std::find(out.begin(), out.end(), j) == out.end()) out.push_back(j);
+  }
+  return out;
+}
+
+void prepare_limb_vector_source(const Clip& source, const LegChains& legs, const GlobalPoses& source_poses,
+                                LimbVectorSource* out) {
+  assert(source_poses.num_frames == source.motion.num_frames &&
+         source_poses.num_joints == source.skeleton.num_joints());
+  const std::array<int, 6> joint = source_points(legs);
+  prepare_from_globals(
+      source, [&](int f, int k) -> const Eigen::Vector3d& { return source_poses.position(f, joint[k]); },
+      [&](int f, int k) -> const Eigen::Quaterniond& { return source_poses.rotation(f, joint[k]); }, out);
+}
+
+void prepare_limb_vector_source(const Clip& source, const LegChains& legs, const JointTracks& source_tracks,
+                                LimbVectorSource* out) {
+  assert(source_tracks.num_frames == source.motion.num_frames);
+  const std::array<int, 6> joint = source_points(legs);
+  std::array<int, 6> slot{};
+  for (size_t k = 0; k < 6; ++k) {
+    slot[k] = source_tracks.slot(joint[k]);
+    assert(slot[k] >= 0 && "the source tracks lack a joint of limb_vector_source_joints");
+  }
+  prepare_from_globals(
+      source,
+      [&](int f, int k) -> const Eigen::Vector3d& { return source_tracks.position(f, slot[static_cast<size_t>(k)]); },
+      [&](int f, int k) -> const Eigen::Quaterniond& { return source_tracks.rotation(f, slot[static_cast<size_t>(k)]); },
+      out);
 }
 
 Status retarget_into(const Clip& source, const LegChains& legs, const Skeleton& target,
                      const RetargetOptions& options, RetargetResult* out, RetargetScratch* scratch,
-                     const LimbVectorSource* prepared, std::span<const int> pose_joints, GlobalPoses* poses) {
+                     const LimbVectorSource* prepared, std::span<const int> tracked_joints,
+                     JointTracks* tracks) {
   if (Status st = validate_retarget_input(source.skeleton, target, legs); !st.ok()) {
     Error e = st.error();
     e.file = source.info.source_path;
@@ -673,18 +752,16 @@ Status retarget_into(const Clip& source, const LegChains& legs, const Skeleton& 
     copier.frames(0, copied);
     RootScaler scaler(target, r.root_carriers, r.scale, options, &r.motion);
     std::vector<int> pose_closure;
-    if (poses != nullptr) {
-      std::vector<int> valid;
-      for (int j : pose_joints) {
-        if (j >= 0 && j < target.num_joints()) valid.push_back(j);
-      }
-      pose_closure = ancestor_closure(target, valid);
+    if (tracks != nullptr) {
+      tracks->joints = track_joints(tracked_joints, target.num_joints());
+      pose_closure = ancestor_closure(target, tracks->joints);
     }
-    r.ground_delta_m = limb_vector_pass(target, legs, r.scale, options, *prepared, &copier, copied, &scaler,
-                                        &r.motion, &r.legs, scratch, pose_closure, poses);  // a, c, d-f
+    HingeHints hinge(source.motion, legs);
+    r.ground_delta_m = limb_vector_pass(target, legs, r.scale, options, *prepared, &hinge, &copier, copied, &scaler,
+                                        &r.motion, &r.legs, scratch, pose_closure, tracks);  // a, c, d-f
   } else {
     r.legs.assign(static_cast<size_t>(source.motion.num_frames), {});
-    if (poses != nullptr) forward_kinematics_subset(target, r.motion, pose_joints, poses);
+    if (tracks != nullptr) forward_kinematics_tracks(target, r.motion, tracked_joints, tracks);
   }
   for (const auto& frame : r.legs) {
     if (!frame[0].reachable || !frame[1].reachable) ++r.unreachable_frames;

@@ -93,11 +93,12 @@ Result<RetargetResult> retarget(const Clip& source, const LegChains& legs, const
 // What steps d-f need of a source clip whatever the target: the source side of the
 // method's kinematics. prepare_limb_vector_source computes it once per clip, so a clip
 // retargeted to many targets pays for the source's forward kinematics once (as its contacts
-// are detected once). World space, metres.
+// are detected once). World space, metres. (The hinge hints for straight legs are not here:
+// retarget_into sums them from the source motion only if some leg needs one, see
+// bend_hint_used in core/leg_ik.h.)
 struct LimbVectorSource {
   int num_frames = 0;
   std::vector<int> root_carriers;                  // find_root_carriers
-  std::array<Eigen::Vector3d, 2> hinge_local{};    // solve_leg_vectors' hinge hints, by Side
   std::vector<std::array<Eigen::Vector3d, 2>> leg_vector_m;     // [frame][side]: ankle - hip
   std::vector<std::array<Eigen::Quaterniond, 2>> ankle_global;  // [frame][side]
   std::vector<double> lowest_toe_y_m;  // [frame]: the lower toe point's y (D + ground height)
@@ -109,10 +110,17 @@ void prepare_limb_vector_source(const Clip& source, const LegChains& legs, LimbV
 // The same from the source's global poses that the caller already has (the pipeline computes
 // them once per clip for the contacts and the metrics), so the source's forward kinematics
 // is not done twice; the result equals the other overload's bit for bit (same arithmetic).
-// Precondition: source_poses = forward_kinematics(source.skeleton, source.motion), or
-// forward_kinematics_subset of it holding at least the legs' joints and toe points.
+// Precondition: source_poses = forward_kinematics(source.skeleton, source.motion).
 void prepare_limb_vector_source(const Clip& source, const LegChains& legs, const GlobalPoses& source_poses,
                                 LimbVectorSource* out);
+// The same from packed tracks of those poses (gather_tracks or forward_kinematics_tracks),
+// holding at least limb_vector_source_joints(legs) (asserted): the same result bit for bit,
+// reading contiguous memory (see JointTracks).
+void prepare_limb_vector_source(const Clip& source, const LegChains& legs, const JointTracks& source_tracks,
+                                LimbVectorSource* out);
+// The source joints whose globals prepare_limb_vector_source reads: both hips, ankles and
+// toe points (the toe tip, or the ankle where a leg has none).
+std::vector<int> limb_vector_source_joints(const LegChains& legs);
 
 // Caller-owned scratch for retarget_into: buffers kept between calls. Contents are
 // meaningless between calls; one per thread.
@@ -121,7 +129,7 @@ struct RetargetScratch {
   std::vector<double> source_heights_m;
   std::vector<double> target_heights_m;
   std::vector<double> quantile;
-  std::vector<Eigen::Vector3d> pose_increments_m;  // see retarget_into's poses
+  std::vector<Eigen::Vector3d> pose_increments_m;  // see retarget_into's tracks
 };
 
 // retarget() into a caller-owned result, for a worker that retargets many clips or targets:
@@ -131,13 +139,13 @@ struct RetargetScratch {
 // it), or null to compute it here. The result equals retarget()'s exactly (same steps, same
 // arithmetic: steps d, e and f run as one pass over the frames). On error *out is left in an
 // unspecified but valid state. out must not be null; scratch may be.
-// poses (optional): also fills it with forward_kinematics_subset(out->skeleton, out->motion,
-// pose_joints, poses), bit for bit, mostly from transforms the pass computes anyway: for
-// measure_retarget, pass metric_joints (core/metrics.h).
+// tracks (optional): also fills it with forward_kinematics_tracks(out->skeleton, out->motion,
+// tracked_joints, tracks), bit for bit, mostly from transforms the pass computes anyway: for
+// measure_retarget_into, pass metric_joints (core/metrics.h).
 Status retarget_into(const Clip& source, const LegChains& legs, const Skeleton& target,
                      const RetargetOptions& options, RetargetResult* out,
                      RetargetScratch* scratch = nullptr, const LimbVectorSource* prepared = nullptr,
-                     std::span<const int> pose_joints = {}, GlobalPoses* poses = nullptr);
+                     std::span<const int> tracked_joints = {}, JointTracks* tracks = nullptr);
 
 // The checks retarget() makes on its skeletons and legs, as a Status (file = "" ).
 Status validate_retarget_input(const Skeleton& source, const Skeleton& target, const LegChains& legs);

@@ -12,17 +12,18 @@
 //   LimbVector             retarget(method = LimbVector): the six steps, a fresh result per call.
 //   LimbVectorReuse        the same into a caller-owned RetargetResult (retarget_into), the way a
 //                          worker retargets one clip to many targets.
-//   LimbVectorMetrics      the goal's case: retarget_into (which also returns the target's poses of
-//                          the joints the metrics read) + measure_retarget_into, all into
-//                          caller-owned buffers. The source's poses and contacts are computed once per clip
-//                          outside the loop, as the pipeline does; prepare_limb_vector_source (from those
-//                          poses) runs inside it, on every call.
+//   LimbVectorMetrics      the goal's case: retarget_into (which also returns the target's packed
+//                          tracks of the joints the metrics read) + measure_retarget_into on tracks,
+//                          all into caller-owned buffers. The source's poses, contacts and packed tracks
+//                          (gather_tracks) are computed once per clip outside the loop, as a loaded clip
+//                          has them; prepare_limb_vector_source (from the tracks) runs inside it, on
+//                          every call.
 //   LimbVectorMetricsFresh the same by the allocating calls: retarget + full forward_kinematics +
 //                          measure_retarget (the simple way to write it).
 //   SourceSetup            that once-per-clip work: FK of the source + detect_contacts.
 //   Targets8Metrics        one clip to 8 seeded random bodies per iteration, the per-clip source
-//                          work (FK, contacts, prepare_limb_vector_source from the FK) inside the loop:
-//                          frames x targets per second.
+//                          work (FK, contacts, gather_tracks, prepare_limb_vector_source) inside the
+//                          loop: frames x targets per second.
 //
 // Counters are per CPU second of the benchmark thread (robust on a shared machine):
 //   ns_per_frame   CPU time per frame (per frame x target for Targets8Metrics); Google
@@ -78,6 +79,7 @@ struct Tiled {
   core::Clip clip;
   core::GlobalPoses poses;
   core::FootContacts contacts;
+  core::JointTracks tracks;  // the source's: metric joints + limb_vector_source_joints
 };
 
 struct Data {
@@ -86,6 +88,7 @@ struct Data {
   std::vector<core::Skeleton> random_targets;
   int pelvis = 0;
   std::vector<int> metric_joints;  // what measure_retarget reads of a target
+  std::vector<int> source_joints;  // what the fast path reads of the source: + limb_vector_source_joints
   std::vector<Tiled> tiled;  // index = log2(tiles)
 
   Data() {
@@ -110,11 +113,14 @@ struct Data {
     metric_joints = core::metric_joints(core::detect_contacts(loaded.poses, loaded.clip.motion.frame_time_s,
                                                               loaded.legs, loaded.floor.height_m),
                                         pelvis);
+    source_joints = metric_joints;
+    for (int j : core::limb_vector_source_joints(loaded.legs)) source_joints.push_back(j);
     for (int tiles = 1; tiles <= kMaxTiles; tiles *= 2) {
       Tiled x;
       x.clip = tile_clip(loaded.clip, tiles);
       x.poses = core::forward_kinematics(x.clip.skeleton, x.clip.motion);
       x.contacts = core::detect_contacts(x.poses, x.clip.motion.frame_time_s, loaded.legs, loaded.floor.height_m);
+      core::gather_tracks(x.poses, source_joints, &x.tracks);
       tiled.push_back(std::move(x));
     }
   }
@@ -183,38 +189,43 @@ void BM_LimbVectorReuse(benchmark::State& state) {
   set_counters(state, x.clip.motion.num_frames);
 }
 
-// One target's retarget + metrics. Reusing: caller-owned buffers throughout and FK of only
-// the joints the metrics read. Fresh: the allocating calls and full FK (the simple way).
+// One target's retarget + metrics. Reusing: caller-owned buffers throughout, and packed
+// tracks of only the joints the metrics read. Fresh: the allocating calls and full FK (the
+// simple way).
 struct Worker {
   bool reuse = true;
   core::RetargetResult result;
   core::RetargetScratch scratch;
-  core::GlobalPoses poses;
+  core::JointTracks tracks;
   core::ClipMetrics metrics;
+  core::MetricsScratch metrics_scratch;
   core::LimbVectorSource source;  // when run() is given no prepared source
 
-  // source_poses / contacts / prepared: the once-per-clip source work (prepared may be null).
+  // source_poses / source_tracks / contacts / prepared: the once-per-clip source work
+  // (prepared may be null).
   bool run(const Data& d, const Tiled& x, const core::Skeleton& target, const core::GlobalPoses& source_poses,
-           const core::FootContacts& contacts, const core::LimbVectorSource* prepared) {
+           const core::JointTracks& source_tracks, const core::FootContacts& contacts,
+           const core::LimbVectorSource* prepared) {
     const core::RetargetOptions o = options(core::RetargetMethod::LimbVector);
     core::RetargetReference ref;
     ref.ground_height_m = o.ground_height_m;
     const double dt = x.clip.motion.frame_time_s;
     if (reuse) {
       if (prepared == nullptr) {
-        // The method's source side, per call, from the source poses the metrics need anyway
+        // The method's source side, per call, from the source tracks the metrics need anyway
         // (no second FK of the source).
-        core::prepare_limb_vector_source(x.clip, d.loaded.legs, source_poses, &source);
+        core::prepare_limb_vector_source(x.clip, d.loaded.legs, source_tracks, &source);
         prepared = &source;
       }
-      // The target's poses of the metric joints come with the retarget (bit for bit what
-      // forward_kinematics_subset(result.skeleton, result.motion, metric_joints) gives).
-      if (!core::retarget_into(x.clip, d.loaded.legs, target, o, &result, &scratch, prepared, d.metric_joints, &poses)
+      // The target's tracks of the metric joints come with the retarget (bit for bit what
+      // forward_kinematics_tracks(result.skeleton, result.motion, metric_joints) gives).
+      if (!core::retarget_into(x.clip, d.loaded.legs, target, o, &result, &scratch, prepared, d.metric_joints,
+                               &tracks)
                .ok()) {
         return false;
       }
       ref.scale = result.scale;
-      core::measure_retarget_into(source_poses, contacts, poses, dt, d.pelvis, ref, {}, &metrics);
+      core::measure_retarget_into(source_tracks, contacts, tracks, dt, d.pelvis, ref, {}, &metrics, &metrics_scratch);
     } else {
       auto r = core::retarget(x.clip, d.loaded.legs, target, o);
       if (!r.ok()) return false;
@@ -232,15 +243,31 @@ void limb_vector_metrics(benchmark::State& state, bool reuse) {
   Worker w;
   w.reuse = reuse;
   // Warm: a worker's buffers have held a clip before (the first use pays the page faults).
-  if (!w.run(d, x, d.target, x.poses, x.contacts, nullptr)) state.SkipWithError("retarget failed");
+  if (!w.run(d, x, d.target, x.poses, x.tracks, x.contacts, nullptr)) state.SkipWithError("retarget failed");
   for (auto _ : state) {
-    if (!w.run(d, x, d.target, x.poses, x.contacts, nullptr)) state.SkipWithError("retarget failed");
+    if (!w.run(d, x, d.target, x.poses, x.tracks, x.contacts, nullptr)) state.SkipWithError("retarget failed");
     benchmark::DoNotOptimize(w.metrics.distorted.frames);
   }
   set_counters(state, x.clip.motion.num_frames);
   state.counters["distorted%"] = 100.0 * w.metrics.distorted.share;
 }
 void BM_LimbVectorMetrics(benchmark::State& state) { limb_vector_metrics(state, true); }
+
+// The goal's case with the source side prepared once, outside the loop: what each further
+// target of a clip costs.
+void BM_LimbVectorMetricsPrepared(benchmark::State& state) {
+  const Data& d = data();
+  const Tiled& x = d.at(static_cast<int>(state.range(0)));
+  core::LimbVectorSource prepared;
+  core::prepare_limb_vector_source(x.clip, d.loaded.legs, x.tracks, &prepared);
+  Worker w;
+  if (!w.run(d, x, d.target, x.poses, x.tracks, x.contacts, &prepared)) state.SkipWithError("retarget failed");
+  for (auto _ : state) {
+    if (!w.run(d, x, d.target, x.poses, x.tracks, x.contacts, &prepared)) state.SkipWithError("retarget failed");
+    benchmark::DoNotOptimize(w.metrics.distorted.frames);
+  }
+  set_counters(state, x.clip.motion.num_frames);
+}
 void BM_LimbVectorMetricsFresh(benchmark::State& state) { limb_vector_metrics(state, false); }
 
 void BM_SourceSetup(benchmark::State& state) {
@@ -256,23 +283,25 @@ void BM_SourceSetup(benchmark::State& state) {
 }
 
 // One clip to 8 bodies, all per-clip source work inside the timed loop: FK of the source,
-// its contacts and prepare_limb_vector_source, then 8 x (retarget_into with the metric
-// joints' poses + measure_retarget_into).
+// its contacts, its packed tracks and prepare_limb_vector_source, then 8 x (retarget_into
+// with the metric joints' tracks + measure_retarget_into).
 void BM_Targets8Metrics(benchmark::State& state) {
   const Data& d = data();
   const Tiled& x = d.at(static_cast<int>(state.range(0)));
   const double dt = x.clip.motion.frame_time_s;
   Worker w;
   core::GlobalPoses source_poses;
+  core::JointTracks source_tracks;
   core::LimbVectorSource prepared;
-  if (!w.run(d, x, d.target, x.poses, x.contacts, nullptr)) state.SkipWithError("retarget failed");
+  if (!w.run(d, x, d.target, x.poses, x.tracks, x.contacts, nullptr)) state.SkipWithError("retarget failed");
   int distorted = 0;
   for (auto _ : state) {
     core::forward_kinematics(x.clip.skeleton, x.clip.motion, &source_poses);
     const core::FootContacts contacts = core::detect_contacts(source_poses, dt, d.loaded.legs, d.loaded.floor.height_m);
-    core::prepare_limb_vector_source(x.clip, d.loaded.legs, source_poses, &prepared);
+    core::gather_tracks(source_poses, d.source_joints, &source_tracks);
+    core::prepare_limb_vector_source(x.clip, d.loaded.legs, source_tracks, &prepared);
     for (const core::Skeleton& t : d.random_targets) {
-      if (!w.run(d, x, t, source_poses, contacts, &prepared)) state.SkipWithError("retarget failed");
+      if (!w.run(d, x, t, source_poses, source_tracks, contacts, &prepared)) state.SkipWithError("retarget failed");
       distorted += w.metrics.distorted.frames;
     }
     benchmark::DoNotOptimize(distorted);
@@ -288,6 +317,7 @@ BENCHMARK(BM_Copy)->Apply(tiles);
 BENCHMARK(BM_LimbVector)->Apply(tiles);
 BENCHMARK(BM_LimbVectorReuse)->Apply(tiles);
 BENCHMARK(BM_LimbVectorMetrics)->Apply(tiles);
+BENCHMARK(BM_LimbVectorMetricsPrepared)->Apply(tiles);
 BENCHMARK(BM_LimbVectorMetricsFresh)->Apply(tiles);
 // Fixed work for instruction counts (valgrind --tool=callgrind, see docs/bench-retarget.md):
 // exactly 10 iterations of 1 tile, plus the one warm-up call of the reusing cases.
