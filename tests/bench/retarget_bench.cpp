@@ -274,6 +274,7 @@ void BM_SourceSetup(benchmark::State& state) {
   const Data& d = data();
   const Tiled& x = d.at(static_cast<int>(state.range(0)));
   core::GlobalPoses poses;
+  core::forward_kinematics(x.clip.skeleton, x.clip.motion, &poses);  // warm (see BM_Targets8Metrics)
   for (auto _ : state) {
     core::forward_kinematics(x.clip.skeleton, x.clip.motion, &poses);
     core::FootContacts c = core::detect_contacts(poses, x.clip.motion.frame_time_s, d.loaded.legs, d.loaded.floor.height_m);
@@ -293,6 +294,12 @@ void BM_Targets8Metrics(benchmark::State& state) {
   core::GlobalPoses source_poses;
   core::JointTracks source_tracks;
   core::LimbVectorSource prepared;
+  // Warm, as limb_vector_metrics warms its worker: buffers that have held a clip before (the
+  // first fill of 18,880 frames' poses costs ~17,000 page faults, which would land in the
+  // first timed iteration of a case that runs only a dozen).
+  core::forward_kinematics(x.clip.skeleton, x.clip.motion, &source_poses);
+  core::gather_tracks(source_poses, d.source_joints, &source_tracks);
+  core::prepare_limb_vector_source(x.clip, d.loaded.legs, source_tracks, &prepared);
   if (!w.run(d, x, d.target, x.poses, x.tracks, x.contacts, nullptr)) state.SkipWithError("retarget failed");
   int distorted = 0;
   for (auto _ : state) {
