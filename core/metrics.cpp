@@ -30,18 +30,11 @@ struct ClipTracks {
   Track pelvis;
 };
 
-ClipTracks tracks_of(const GlobalPoses& poses, const FootPointJoints& joints, int pelvis) {
+// The tracks of the foot points and the pelvis; track(joint) gives one joint's (invalid for -1).
+template <typename TrackOf>
+ClipTracks clip_tracks(int num_frames, const FootPointJoints& joints, int pelvis, TrackOf track) {
   ClipTracks out;
-  out.num_frames = poses.num_frames;
-  const size_t stride = static_cast<size_t>(poses.num_joints);
-  auto track = [&](int joint) {
-    Track t;
-    if (joint >= 0 && joint < poses.num_joints && !poses.positions.empty()) {
-      t.base = poses.positions.data() + joint;
-      t.stride = stride;
-    }
-    return t;
-  };
+  out.num_frames = num_frames;
   for (size_t fi = 0; fi < kNumFeet; ++fi) {
     for (size_t pi = 0; pi < kNumFootPoints; ++pi) out.foot[fi][pi] = track(joints[fi][pi]);
   }
@@ -49,26 +42,29 @@ ClipTracks tracks_of(const GlobalPoses& poses, const FootPointJoints& joints, in
   return out;
 }
 
+ClipTracks tracks_of(const GlobalPoses& poses, const FootPointJoints& joints, int pelvis) {
+  return clip_tracks(poses.num_frames, joints, pelvis, [&](int joint) {
+    Track t;
+    if (joint >= 0 && joint < poses.num_joints && !poses.positions.empty()) {
+      t.base = poses.positions.data() + joint;
+      t.stride = static_cast<size_t>(poses.num_joints);
+    }
+    return t;
+  });
+}
+
 ClipTracks tracks_of(const JointTracks& tracks, const FootPointJoints& joints, int pelvis) {
-  ClipTracks out;
-  out.num_frames = tracks.num_frames;
-  const size_t stride = static_cast<size_t>(tracks.num_slots());
-  auto track = [&](int joint) {
+  return clip_tracks(tracks.num_frames, joints, pelvis, [&](int joint) {
     Track t;
     if (joint < 0) return t;
     const int slot = tracks.slot(joint);
     assert(slot >= 0 && "the tracks lack a joint the metrics read (metric_joints)");
     if (slot >= 0 && !tracks.positions.empty()) {
       t.base = tracks.positions.data() + slot;
-      t.stride = stride;
+      t.stride = static_cast<size_t>(tracks.num_slots());
     }
     return t;
-  };
-  for (size_t fi = 0; fi < kNumFeet; ++fi) {
-    for (size_t pi = 0; pi < kNumFootPoints; ++pi) out.foot[fi][pi] = track(joints[fi][pi]);
-  }
-  out.pelvis = track(pelvis);
-  return out;
+  });
 }
 
 // joint_velocity (core/contacts.h) with the same arithmetic, inlined into the frame loop.
