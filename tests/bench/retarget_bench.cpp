@@ -4,8 +4,10 @@
 // No I/O inside the timed loops.
 //
 //   cmake --preset bench && cmake --build --preset bench -j2
-//   taskset -c 0 build/bench/tests/bench/retarget_bench --benchmark_repetitions=5
-//       --benchmark_report_aggregates_only=true   (one line)
+//   taskset -c 1 build/bench/tests/bench/retarget_bench --benchmark_repetitions=10
+//       --benchmark_enable_random_interleaving=true --benchmark_min_time=0.1   (one line)
+// (Interleaving spreads a slow spell of a shared machine over all cases; compare minima and
+// medians of the repetitions.)
 //
 // Cases (argument = tiles):
 //   Copy                   retarget(method = Copy): step a only, the floor of the cost.
@@ -18,6 +20,8 @@
 //                          (gather_tracks) are computed once per clip outside the loop, as a loaded clip
 //                          has them; prepare_limb_vector_source (from the tracks) runs inside it, on
 //                          every call.
+//   LimbVectorMetricsPrepared  the same with the source side prepared once, outside the loop:
+//                          what each further target of a clip costs.
 //   LimbVectorMetricsFresh the same by the allocating calls: retarget + full forward_kinematics +
 //                          measure_retarget (the simple way to write it).
 //   SourceSetup            that once-per-clip work: FK of the source + detect_contacts.
