@@ -1,10 +1,11 @@
 #include "core/proportions.h"
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <random>
 #include <span>
+
+#include "core/ascii.h"
 
 namespace footfall::core {
 namespace {
@@ -40,9 +41,7 @@ int find_any(const Skeleton& s, std::span<const std::string_view> names, int bel
 }
 
 bool name_has_neck(const std::string& name) {
-  std::string lower(name);
-  for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return lower.find("neck") != std::string::npos;
+  return ascii_lowercase(name).find("neck") != std::string::npos;
 }
 
 int lowest_common_ancestor(const Skeleton& s, int a, int b) {

@@ -1,7 +1,8 @@
 #include "core/skeleton.h"
 
 #include <algorithm>
-#include <cctype>
+
+#include "core/ascii.h"
 
 namespace footfall::core {
 
@@ -34,13 +35,7 @@ int Skeleton::find(std::string_view name) const {
 
 int Skeleton::find_case_insensitive(std::string_view name) const {
   for (size_t i = 0; i < joints.size(); ++i) {
-    const std::string& n = joints[i].name;
-    if (n.size() == name.size() &&
-        std::equal(n.begin(), n.end(), name.begin(), [](char a, char b) {
-          return std::tolower(static_cast<unsigned char>(a)) == std::tolower(static_cast<unsigned char>(b));
-        })) {
-      return static_cast<int>(i);
-    }
+    if (equals_ignore_case(joints[i].name, name)) return static_cast<int>(i);
   }
   return -1;
 }

@@ -13,6 +13,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "core/ascii.h"
 #include "io/file_bytes.h"
 
 namespace footfall::pipeline {
@@ -144,8 +145,7 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
   for (std::size_t i = 1; i <= a.size(); ++i) {
     cur[0] = i;
     for (std::size_t j = 1; j <= b.size(); ++j) {
-      const bool same = std::tolower(static_cast<unsigned char>(a[i - 1])) ==
-                        std::tolower(static_cast<unsigned char>(b[j - 1]));
+      const bool same = core::ascii_lower(a[i - 1]) == core::ascii_lower(b[j - 1]);
       cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (same ? 0 : 1)});
     }
     std::swap(prev, cur);
@@ -1016,10 +1016,7 @@ class Validator {
   }
 
   static bool has_extension(const std::string& p, std::string_view ext) {
-    std::string e = fs::path(p).extension().string();
-    std::transform(e.begin(), e.end(), e.begin(),
-                   [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
-    return e == ext;
+    return core::ascii_lowercase(fs::path(p).extension().string()) == ext;
   }
 
   static bool name_ok(const std::string& s) {

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <string>
 
+#include "core/ascii.h"
 #include "io/asf_amc/asf_reader.h"
 
 namespace footfall::pipeline {
@@ -21,14 +22,6 @@ std::string_view trim(std::string_view s) {
   return s;
 }
 
-std::string lower(std::string_view s) {
-  std::string out(s);
-  for (char& c : out) {
-    if (c >= 'A' && c <= 'Z') c = static_cast<char>(c - 'A' + 'a');
-  }
-  return out;
-}
-
 bool ends_with(std::string_view s, std::string_view suffix) {
   return s.size() >= suffix.size() && s.substr(s.size() - suffix.size()) == suffix;
 }
@@ -42,7 +35,7 @@ struct TargetFile {
 
 core::Result<TargetFile> read_target_file(const std::string& path) {
   TargetFile out;
-  if (ends_with(lower(path), ".asf")) {
+  if (ends_with(core::ascii_lowercase(path), ".asf")) {
     auto asf = io::read_asf(path);
     if (!asf.ok()) return asf.error();
     core::RawClip raw = asf->skeleton_only;
@@ -79,7 +72,7 @@ core::Result<TargetFile> read_target_file(const std::string& path) {
 }
 
 bool looks_like_file(const std::string& target) {
-  const std::string l = lower(target);
+  const std::string l = core::ascii_lowercase(target);
   if (ends_with(l, ".bvh") || ends_with(l, ".asf")) return true;
   std::error_code ec;
   return std::filesystem::is_regular_file(target, ec);
@@ -114,7 +107,7 @@ core::Result<core::BodyProportions> parse_proportion_spec(std::string_view spec)
     if (eq == std::string_view::npos) {
       return invalid("target spec item '" + std::string(item) + "' is not SEGMENT=VALUE");
     }
-    std::string name = lower(trim(item.substr(0, eq)));
+    std::string name = core::ascii_lowercase(trim(item.substr(0, eq)));
     std::replace(name.begin(), name.end(), '-', '_');
     core::Segment segment{};
     if (!core::parse_segment(name, &segment)) {

@@ -24,6 +24,7 @@
 #include <oneapi/tbb/info.h>
 #include <oneapi/tbb/parallel_for.h>
 
+#include "core/ascii.h"
 #include "core/kinematics.h"
 #include "core/metrics.h"
 #include "core/proportions.h"
@@ -209,8 +210,7 @@ struct ClipTask {
 };
 
 bool format_enabled(const InputsConfig& in, const fs::path& p) {
-  std::string ext = p.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  const std::string ext = core::ascii_lowercase(p.extension().string());
   const auto has = [&](InputFormat f) { return std::find(in.formats.begin(), in.formats.end(), f) != in.formats.end(); };
   if (ext == ".bvh") return has(InputFormat::Bvh);
   if (ext == ".amc") return has(InputFormat::AsfAmc);

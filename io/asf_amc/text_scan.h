@@ -5,6 +5,7 @@
 // 1-based byte positions, so errors can say path:line:column.
 #pragma once
 
+#include "core/ascii.h"
 #include <cstddef>
 #include <cstdint>
 #include <string_view>
@@ -85,7 +86,7 @@ NumberStatus parse_double(std::string_view token, double* out);
 // including values outside int64.
 bool parse_int64(std::string_view token, std::int64_t* out);
 
-// ASCII case-insensitive equality.
-bool equals_ignore_case(std::string_view a, std::string_view b);
+// ASCII case-insensitive equality (core/ascii.h).
+using core::equals_ignore_case;
 
 }  // namespace footfall::io::asf_amc_detail

@@ -7,6 +7,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/ascii.h"
 #include "io/bvh/bvh_number.h"
 #include "io/file_bytes.h"
 
@@ -29,16 +30,7 @@ constexpr bool is_inline_space(char c) {
   return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f';
 }
 
-bool iequals(std::string_view a, std::string_view b) {
-  if (a.size() != b.size()) return false;
-  for (size_t i = 0; i < a.size(); ++i) {
-    char x = a[i], y = b[i];
-    if (x >= 'A' && x <= 'Z') x = static_cast<char>(x - 'A' + 'a');
-    if (y >= 'A' && y <= 'Z') y = static_cast<char>(y - 'A' + 'a');
-    if (x != y) return false;
-  }
-  return true;
-}
+using core::equals_ignore_case;
 
 // A token shown in a message: at most 24 characters, control and non-ASCII bytes escaped.
 std::string quote(std::string_view text) {
@@ -66,7 +58,7 @@ bool parse_channel_name(std::string_view text, ChannelType* out) {
       {"Zposition", ChannelType::ZPosition}, {"Xrotation", ChannelType::XRotation},
       {"Yrotation", ChannelType::YRotation}, {"Zrotation", ChannelType::ZRotation}};
   for (const auto& [name, type] : kNames) {
-    if (iequals(text, name)) {
+    if (equals_ignore_case(text, name)) {
       *out = type;
       return true;
     }
@@ -178,8 +170,8 @@ class Parser {
   }
 
   static bool is_keyword(std::string_view t) {
-    return t == "{" || t == "}" || iequals(t, "ROOT") || iequals(t, "JOINT") || iequals(t, "End") ||
-           iequals(t, "OFFSET") || iequals(t, "CHANNELS") || iequals(t, "MOTION");
+    return t == "{" || t == "}" || equals_ignore_case(t, "ROOT") || equals_ignore_case(t, "JOINT") || equals_ignore_case(t, "End") ||
+           equals_ignore_case(t, "OFFSET") || equals_ignore_case(t, "CHANNELS") || equals_ignore_case(t, "MOTION");
   }
 
   // Rest of the current line up to a brace, trimmed: joint names may hold spaces.
@@ -215,7 +207,7 @@ class Parser {
   void parse_hierarchy(core::RawClip* raw) {
     const Token head = next_token();
     if (head.text.empty()) fail_at(ErrorCode::UnexpectedEnd, head, "the file is empty; expected HIERARCHY");
-    if (!iequals(head.text, "HIERARCHY")) {
+    if (!equals_ignore_case(head.text, "HIERARCHY")) {
       fail_at(ErrorCode::Syntax, head, "expected HIERARCHY, found " + quote(head.text));
     }
     std::vector<OpenBlock> open;
@@ -231,8 +223,8 @@ class Parser {
         if (!root_seen) fail_at(ErrorCode::Hierarchy, t, "the hierarchy defines no joints");
         fail_at(ErrorCode::UnexpectedEnd, t, "the file ends where MOTION should follow the hierarchy");
       }
-      const bool is_root = iequals(t.text, "ROOT");
-      if (is_root || iequals(t.text, "JOINT")) {
+      const bool is_root = equals_ignore_case(t.text, "ROOT");
+      if (is_root || equals_ignore_case(t.text, "JOINT")) {
         if (is_root && root_seen) fail_at(ErrorCode::Hierarchy, t, "a second ROOT; only one skeleton per file is supported");
         if (is_root && !open.empty()) fail_at(ErrorCode::Hierarchy, t, "ROOT inside a joint block");
         if (!is_root && open.empty()) {
@@ -247,10 +239,10 @@ class Parser {
         if (!names.insert(name).second) fail_at(ErrorCode::Hierarchy, t, "duplicate joint name " + quote(name));
         root_seen = true;
         expect_open_brace("the joint's block");
-      } else if (iequals(t.text, "End")) {
+      } else if (equals_ignore_case(t.text, "End")) {
         const Token site = next_token();
         if (site.text.empty()) fail_at(ErrorCode::UnexpectedEnd, site, "the file ends after 'End'; expected 'Site'");
-        if (!iequals(site.text, "Site")) fail_at(ErrorCode::Syntax, site, "expected 'Site' after 'End', found " + quote(site.text));
+        if (!equals_ignore_case(site.text, "Site")) fail_at(ErrorCode::Syntax, site, "expected 'Site' after 'End', found " + quote(site.text));
         if (open.empty()) fail_at(ErrorCode::Hierarchy, t, "End Site outside any joint block");
         OpenBlock& parent_block = open.back();
         const core::Joint& parent = raw->joints[static_cast<size_t>(parent_block.joint)].joint;
@@ -270,13 +262,13 @@ class Parser {
         open.pop_back();
       } else if (t.text == "{") {
         fail_at(ErrorCode::Hierarchy, t, "'{' that opens no joint");
-      } else if (iequals(t.text, "OFFSET")) {
+      } else if (equals_ignore_case(t.text, "OFFSET")) {
         if (open.empty()) fail_at(ErrorCode::Syntax, t, "OFFSET outside any joint block");
         if (open.back().has_offset) fail_at(ErrorCode::Syntax, t, "a second OFFSET in one block");
         open.back().has_offset = true;
         core::Joint& j = raw->joints[static_cast<size_t>(open.back().joint)].joint;
         for (int k = 0; k < 3; ++k) j.offset[k] = read_number("an OFFSET component");
-      } else if (iequals(t.text, "CHANNELS")) {
+      } else if (equals_ignore_case(t.text, "CHANNELS")) {
         if (open.empty()) fail_at(ErrorCode::Syntax, t, "CHANNELS outside any joint block");
         OpenBlock& b = open.back();
         core::RawJoint& rj = raw->joints[static_cast<size_t>(b.joint)];
@@ -285,7 +277,7 @@ class Parser {
         b.has_channels = true;
         read_channels(&rj.joint);
         raw->channels_per_frame += static_cast<int>(rj.joint.channels.size());
-      } else if (iequals(t.text, "MOTION")) {
+      } else if (equals_ignore_case(t.text, "MOTION")) {
         if (!root_seen) fail_at(ErrorCode::Hierarchy, t, "the hierarchy defines no joints");
         if (!open.empty()) {
           fail_at(ErrorCode::Hierarchy, t, "MOTION with " + std::to_string(open.size()) +
@@ -358,7 +350,7 @@ class Parser {
   // Matches a keyword at p_ ignoring case; does not consume on failure.
   bool match_word(std::string_view word) {
     if (static_cast<size_t>(end_ - p_) < word.size()) return false;
-    if (!iequals(std::string_view(p_, word.size()), word)) return false;
+    if (!equals_ignore_case(std::string_view(p_, word.size()), word)) return false;
     p_ += word.size();
     return true;
   }

@@ -1,7 +1,6 @@
 #include "io/exr/exr_options.h"
 
 #include <algorithm>
-#include <cctype>
 #include <cstring>
 #include <exception>
 #include <filesystem>
@@ -12,6 +11,7 @@
 #include <OpenEXR/ImfOutputPart.h>
 #include <OpenEXR/ImfThreading.h>
 
+#include "core/ascii.h"
 #include "io/exr/exr_internal.h"
 #include "io/file_bytes.h"
 
@@ -29,9 +29,7 @@ std::string_view exr_compression_name(ExrCompression c) {
 }
 
 bool parse_exr_compression(std::string_view text, ExrCompression* out) {
-  std::string lower(text);
-  std::transform(lower.begin(), lower.end(), lower.begin(),
-                 [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
+  const std::string lower = core::ascii_lowercase(text);
   for (ExrCompression c : {ExrCompression::None, ExrCompression::Rle, ExrCompression::Zips,
                            ExrCompression::Zip, ExrCompression::Piz}) {
     if (lower == exr_compression_name(c)) {

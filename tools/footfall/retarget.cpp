@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "core/ascii.h"
 #include "io/bvh/bvh_writer.h"
 #include "io/file_bytes.h"
 #include "pipeline/retarget_clip.h"
@@ -52,11 +53,7 @@ int run_retarget(const RetargetArgs& a) {
   options.ground_height_m = a.ground_height_m;
   options.anchor_first_frame = a.anchor_first_frame;
   // A spec (not a file) is checked before anything is read: a bad spec is a usage error.
-  const std::string lower_target = [&] {
-    std::string s = a.target;
-    for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    return s;
-  }();
+  const std::string lower_target = core::ascii_lowercase(a.target);
   const bool is_file = lower_target.ends_with(".bvh") || lower_target.ends_with(".asf") ||
                        std::ifstream(a.target).good();
   if (!is_file) {
