@@ -306,9 +306,9 @@ std::array<Eigen::Vector3d, 2> hinge_hints_local(const Motion& source, const Leg
 }
 
 // hinge_hints_local of a source, computed on first use. Only a leg that the copy leaves
-// straight reads its hint (bend_hint_used), which real clips almost never have, while the
-// sum is a pass over the whole source motion: beyond cache, scattered lines of every frame.
-// One per call (not shared between threads).
+// straight reads its hint (solve_leg_ik asks for it only then), which real clips almost
+// never have, while the sum is a pass over the whole source motion: beyond cache, scattered
+// lines of every frame. One per call (not shared between threads).
 class HingeHints {
  public:
   HingeHints(const Motion& source, const LegChains& legs) : source_(source), legs_(legs) {}

@@ -94,8 +94,8 @@ Result<RetargetResult> retarget(const Clip& source, const LegChains& legs, const
 // method's kinematics. prepare_limb_vector_source computes it once per clip, so a clip
 // retargeted to many targets pays for the source's forward kinematics once (as its contacts
 // are detected once). World space, metres. (The hinge hints for straight legs are not here:
-// retarget_into sums them from the source motion only if some leg needs one, see
-// bend_hint_used in core/leg_ik.h.)
+// retarget_into sums them from the source motion only if some leg needs one: solve_leg_ik
+// in core/leg_ik.h asks for its hint only for a straight leg.)
 struct LimbVectorSource {
   int num_frames = 0;
   std::vector<int> root_carriers;                  // find_root_carriers
