@@ -8,6 +8,8 @@
 
 #include "core/ascii.h"
 #include "io/asf_amc/asf_reader.h"
+#include "io/file_bytes.h"
+#include "io/hash.h"
 
 namespace footfall::pipeline {
 namespace {
@@ -24,51 +26,6 @@ std::string_view trim(std::string_view s) {
 
 bool ends_with(std::string_view s, std::string_view suffix) {
   return s.size() >= suffix.size() && s.substr(s.size() - suffix.size()) == suffix;
-}
-
-// A target file's skeleton in metres with its legs. BVH: load_clip (units and up axis
-// detected from the file). ASF: the skeleton alone, in the unit the ASF states.
-struct TargetFile {
-  core::Skeleton skeleton;
-  core::LegChains legs;
-};
-
-core::Result<TargetFile> read_target_file(const std::string& path) {
-  TargetFile out;
-  if (ends_with(core::ascii_lowercase(path), ".asf")) {
-    auto asf = io::read_asf(path);
-    if (!asf.ok()) return asf.error();
-    core::RawClip raw = asf->skeleton_only;
-    core::BuildOptions build;
-    build.frame_time_s = 1.0 / 120.0;  // no motion: any valid frame time
-    raw.declared_frames = 0;
-    auto clip = core::build_clip(raw, build);
-    if (!clip.ok()) {
-      core::Error e = clip.error();
-      if (e.file.empty()) e.file = path;
-      return e;
-    }
-    auto legs = core::find_leg_chains(clip->skeleton);
-    if (!legs.ok()) {
-      core::Error e = legs.error();
-      if (e.file.empty()) e.file = path;
-      return e;
-    }
-    auto report = core::normalise(*clip, *legs, {}, raw.stated_unit_m, raw.stated_up);
-    if (!report.ok()) {
-      core::Error e = report.error();
-      if (e.file.empty()) e.file = path;
-      return e;
-    }
-    out.skeleton = clip->skeleton;
-    out.legs = *legs;
-    return out;
-  }
-  auto loaded = load_clip(path);
-  if (!loaded.ok()) return loaded.error();
-  out.skeleton = loaded->clip.skeleton;
-  out.legs = loaded->legs;
-  return out;
 }
 
 bool looks_like_file(const std::string& target) {
@@ -138,10 +95,44 @@ core::Result<core::BodyProportions> parse_proportion_spec(std::string_view spec)
   return out;
 }
 
+core::Result<TargetSkeleton> read_target_skeleton(const std::string& path, const LoadOptions& options) {
+  TargetSkeleton out;
+  if (!ends_with(core::ascii_lowercase(path), ".asf")) {
+    auto loaded = load_clip(path, options);
+    if (!loaded.ok()) return loaded.error();
+    out.skeleton = loaded->clip.skeleton;
+    out.legs = loaded->legs;
+    out.sha256 = loaded->sha256;
+    return out;
+  }
+  auto with_path = [&](core::Error e) {
+    if (e.file.empty()) e.file = path;
+    return e;
+  };
+  auto bytes = io::read_file_bytes(path);
+  if (!bytes.ok()) return bytes.error();
+  out.sha256 = io::sha256_hex(*bytes);
+  auto asf = io::read_asf(path);
+  if (!asf.ok()) return asf.error();
+  core::RawClip raw = asf->skeleton_only;
+  core::BuildOptions build;
+  build.frame_time_s = 1.0 / 120.0;  // no motion: any valid frame time
+  raw.declared_frames = 0;
+  auto clip = core::build_clip(raw, build);
+  if (!clip.ok()) return with_path(clip.error());
+  auto legs = core::find_leg_chains(clip->skeleton, options.joint_map);
+  if (!legs.ok()) return with_path(legs.error());
+  auto report = core::normalise(*clip, *legs, options.normalise, raw.stated_unit_m, raw.stated_up);
+  if (!report.ok()) return with_path(report.error());
+  out.skeleton = clip->skeleton;
+  out.legs = *legs;
+  return out;
+}
+
 core::Result<core::Skeleton> make_target_skeleton(const LoadedClip& source, const std::string& target) {
   core::BodyProportions proportions;
   if (looks_like_file(target)) {
-    auto file = read_target_file(target);
+    auto file = read_target_skeleton(target);
     if (!file.ok()) return file.error();
     auto p = core::proportions_from_skeleton(source.clip.skeleton, source.legs, file->skeleton, file->legs);
     if (!p.ok()) {

@@ -35,6 +35,18 @@ core::Result<core::BodyProportions> parse_proportion_spec(std::string_view spec)
 // errors (with its path), the spec's errors, apply_proportions' errors.
 core::Result<core::Skeleton> make_target_skeleton(const LoadedClip& source, const std::string& target);
 
+// A target body's skeleton read from a .bvh or .asf file, in metres, with its legs. BVH:
+// load_clip(path, options) (units and up axis detected unless options.normalise overrides
+// them). ASF: the skeleton alone, in the unit the ASF states unless options.normalise.unit_m
+// overrides it; options.joint_map names leg joints. sha256: of the file's bytes. Errors:
+// the readers', with the path.
+struct TargetSkeleton {
+  core::Skeleton skeleton;
+  core::LegChains legs;
+  std::string sha256;
+};
+core::Result<TargetSkeleton> read_target_skeleton(const std::string& path, const LoadOptions& options = {});
+
 // A retargeted clip with everything measured on it.
 struct RetargetRun {
   core::RetargetResult result;

@@ -146,24 +146,25 @@ std::vector<ResolvedTarget> resolve_targets(const RunConfig& cfg, std::vector<Co
         break;
       }
       case TargetKind::File: {
-        if (!io::is_motion_file(t.file) || fs::path(t.file).extension() != ".bvh") {
-          fail(key + ".file", "target skeleton files must be .bvh (ASF targets are not supported yet): " + t.file);
+        const std::string ext = core::ascii_lowercase(fs::path(t.file).extension().string());
+        if (ext != ".bvh" && ext != ".asf") {
+          fail(key + ".file", "target skeleton files must be .bvh or .asf: " + t.file);
           continue;
         }
         LoadOptions options;
         options.normalise.unit_m = t.file_unit_m;
         options.joint_map = t.file_joint_map;
         options.trim_frames = 0;
-        auto loaded = load_clip(t.file, options);
-        if (!loaded.ok()) {
-          fail(key + ".file", core::format_error(loaded.error()));
+        auto file = read_target_skeleton(t.file, options);
+        if (!file.ok()) {
+          fail(key + ".file", core::format_error(file.error()));
           continue;
         }
         ResolvedTarget r;
         r.name = name;
-        r.spec = "file " + fs::path(t.file).filename().string() + " sha256=" + loaded->sha256;
-        r.skeleton = loaded->clip.skeleton;
-        r.legs = loaded->legs;
+        r.spec = "file " + fs::path(t.file).filename().string() + " sha256=" + file->sha256;
+        r.skeleton = std::move(file->skeleton);
+        r.legs = file->legs;
         out.push_back(std::move(r));
         break;
       }

@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <set>
 #include <sstream>
@@ -174,6 +175,51 @@ TEST(Run, ConvertsTheGoodClipsOfADamagedCorpusAndListsTheBadOnesWithTheirErrors)
     EXPECT_NE(report.find("--only " + (corpus / id).string() + ".bvh"), std::string::npos) << report;
   }
   EXPECT_NE(report.find("| good/07_12 | limb-vector-robust |"), std::string::npos) << report;
+  fs::remove_all(corpus.parent_path());
+}
+
+// Target bodies read from skeleton files of either format, for clips of either format: the
+// bundled CMU ASF and the 3ds Max-named BVH, joints mapped by leg chains and arm names.
+TEST(Run, TargetSkeletonFilesOfEitherFormatRetargetEveryClip) {
+  REQUIRE_FOOTFALL_EXE();
+  const fs::path corpus = make_corpus("run-target-files", false);
+  const fs::path data = test::source_dir() / "data";
+  const fs::path cfg = corpus.parent_path() / "run.yaml";
+  write_text(cfg, "version: 1\n"
+                  "inputs: {roots: [corpus]}\n"
+                  "normalise: {resample_fps: 30}\n"
+                  "retarget:\n"
+                  "  targets:\n"
+                  "    - {name: asf-02, file: '" + (data / "cmu-asf-amc" / "02.asf").string() + "'}\n"
+                  "    - {name: bvh-131, file: '" + (data / "cmu-bvh-alt" / "131_01_max.bvh").string() + "'}\n"
+                  "  methods: [limb-vector]\n"
+                  "outputs: {dir: out}\n");
+  std::string output;
+  ASSERT_EQ(run_footfall("'" + cfg.string() + "'", &output), 0) << output;
+
+  const fs::path out = corpus.parent_path() / "out";
+  std::istringstream csv(read_text(out / "summary.csv"));
+  std::string line;
+  std::vector<std::string> rows;
+  std::getline(csv, line);
+  while (std::getline(csv, line)) rows.push_back(line.substr(0, line.find(',', line.find(',') + 1)));
+  const std::vector<std::string> expected{"good/02_03,asf-02", "good/02_03,bvh-131", "good/07_12,asf-02",
+                                          "good/07_12,bvh-131"};
+  EXPECT_EQ(rows, expected);
+  // The two bodies differ, so the retargeted clips do (same clip, same method).
+  const json manifest = json::parse(read_text(out / "manifest.json"));
+  std::map<std::string, std::string> bvh_by_target;
+  for (const json& c : manifest["clips"]) {
+    if (c["id"] != "good/07_12") continue;
+    for (const json& o : c["outputs"]) {
+      const std::string path = o["path"];
+      // good/07_12/<target>/<method>/retargeted.bvh
+      if (path.ends_with(".bvh")) bvh_by_target[std::next(fs::path(path).begin(), 2)->string()] = path;
+    }
+  }
+  ASSERT_EQ(bvh_by_target.size(), 2u) << manifest.dump(1);
+  EXPECT_EQ(bvh_by_target.begin()->first, "asf-02");
+  EXPECT_NE(read_text(out / bvh_by_target.begin()->second), read_text(out / bvh_by_target.rbegin()->second));
   fs::remove_all(corpus.parent_path());
 }
 
