@@ -5,8 +5,6 @@
 // <PositionKeyList num="N"> and <RotationKeyList num="N"> hold one key per frame.
 #pragma once
 
-#include <array>
-#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -14,21 +12,11 @@
 #include <regex>
 #include <string>
 
+#include "tests/test_support.h"
+
 namespace footfall::test {
 
 inline bool have_assimp() { return std::system("command -v assimp >/dev/null 2>&1") == 0; }
-
-// Standard output of a shell command ("" when it cannot start).
-inline std::string run_command(const std::string& command) {
-  std::string out;
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (!pipe) return out;
-  std::array<char, 4096> buffer;
-  size_t n = 0;
-  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) out.append(buffer.data(), n);
-  ::pclose(pipe);
-  return out;
-}
 
 struct AssimpCounts {
   int nodes = -1;               // joints and end sites

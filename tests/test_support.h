@@ -1,10 +1,14 @@
-// Shared helpers for the test binaries: Eigen near-equality and data locations.
+// Shared helpers for the test binaries: Eigen near-equality, data locations and shell
+// commands (for the third-party tools that check outputs).
 #pragma once
 
+#include <array>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
 
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <Eigen/Core>
@@ -54,6 +58,23 @@ inline std::filesystem::path temp_dir(const std::string& name) {
                std::to_string(std::rand()));
   std::filesystem::create_directories(base);
   return base;
+}
+
+// Standard output of a shell command ("" when it cannot start). *exit_code (optional): its
+// exit status, or -1 when it could not start or did not exit normally.
+inline std::string run_command(const std::string& command, int* exit_code = nullptr) {
+  std::string out;
+  FILE* pipe = ::popen(command.c_str(), "r");
+  if (!pipe) {
+    if (exit_code) *exit_code = -1;
+    return out;
+  }
+  std::array<char, 4096> buffer;
+  size_t n = 0;
+  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) out.append(buffer.data(), n);
+  const int status = ::pclose(pipe);
+  if (exit_code) *exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return out;
 }
 
 }  // namespace footfall::test

@@ -203,14 +203,13 @@ void read(benchmark::State& state, io::ExrCompression c) {
   std::filesystem::remove_all(dir);
 }
 
-// The trajectory image of the same clip: heels and toes from the poses, contacts from the
-// per-frame channels, every 50th frame distorted.
-void trajectory(benchmark::State& state) {
-  const Data& d = data();
-  (void)io::set_exr_global_thread_count(0);
+// The trajectory image input of the first `frames` frames of the clip: heels and toes from
+// the poses, the "retargeted" ones 1 cm higher, contacts from the per-frame channels, every
+// 50th frame distorted.
+io::TrajectoryInput trajectory_input(const Data& d, int frames) {
   io::TrajectoryInput in;
   const int feet[2][2] = {{3, 5}, {8, 10}};  // ankle, toe tip of each leg
-  for (int f = 0; f < kFrames; ++f) {
+  for (int f = 0; f < frames; ++f) {
     in.root_m.push_back(d.poses.position(f, 0));
     for (int s = 0; s < 2; ++s) {
       const Eigen::Vector3d heel = d.poses.position(f, feet[s][0]);
@@ -223,6 +222,14 @@ void trajectory(benchmark::State& state) {
     }
     in.distorted.push_back(f % 50 == 0);
   }
+  return in;
+}
+
+// The trajectory image of the whole clip.
+void trajectory(benchmark::State& state) {
+  const Data& d = data();
+  (void)io::set_exr_global_thread_count(0);
+  const io::TrajectoryInput in = trajectory_input(d, kFrames);
   const std::filesystem::path dir =
       std::filesystem::temp_directory_path() / ("footfall-exr-bench-traj-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
@@ -246,21 +253,7 @@ void trajectory(benchmark::State& state) {
 void trajectory_short(benchmark::State& state, int frames, bool write, io::ExrCompression compression) {
   const Data& d = data();
   (void)io::set_exr_global_thread_count(0);
-  io::TrajectoryInput in;
-  const int feet[2][2] = {{3, 5}, {8, 10}};
-  for (int f = 0; f < frames; ++f) {
-    in.root_m.push_back(d.poses.position(f, 0));
-    for (int s = 0; s < 2; ++s) {
-      const Eigen::Vector3d heel = d.poses.position(f, feet[s][0]);
-      const Eigen::Vector3d toe = d.poses.position(f, feet[s][1]);
-      in.source[s].heel_m.push_back(heel);
-      in.source[s].toe_m.push_back(toe);
-      in.retargeted[s].heel_m.push_back(heel + Eigen::Vector3d(0, 0.01, 0));
-      in.retargeted[s].toe_m.push_back(toe + Eigen::Vector3d(0, 0.01, 0));
-      in.contact[s].push_back(d.input.frame_channels[static_cast<size_t>(f) * 8 + 3 + static_cast<size_t>(s)] > 0.5f);
-    }
-    in.distorted.push_back(f % 50 == 0);
-  }
+  const io::TrajectoryInput in = trajectory_input(d, frames);
   const std::filesystem::path dir =
       std::filesystem::temp_directory_path() / ("footfall-exr-bench-trajs-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);

@@ -1,7 +1,6 @@
 // `footfall run` end to end, on the bundled data/ samples and tests/data/corpus_bad/:
 // damaged files among good ones, determinism over thread counts, config errors, the
 // incremental re-run, and third-party readers of the outputs.
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -28,21 +27,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using json = nlohmann::json;
-
-std::string run_capture(const std::string& command, int* exit_code) {
-  std::string out;
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (!pipe) {
-    *exit_code = -1;
-    return out;
-  }
-  char buffer[4096];
-  size_t n = 0;
-  while ((n = std::fread(buffer, 1, sizeof(buffer), pipe)) > 0) out.append(buffer, n);
-  const int status = ::pclose(pipe);
-  *exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return out;
-}
 
 std::string footfall_exe() {
   const char* exe = std::getenv("FOOTFALL_EXE");
@@ -99,7 +83,7 @@ fs::path write_config(const fs::path& corpus, const std::string& extra = "") {
 
 int run_footfall(const std::string& args, std::string* output = nullptr) {
   int code = -1;
-  const std::string out = run_capture(footfall_exe() + " run " + args + " 2>&1", &code);
+  const std::string out = test::run_command(footfall_exe() + " run " + args + " 2>&1", &code);
   if (output) *output = out;
   return code;
 }
@@ -308,7 +292,7 @@ TEST(Run, TensorJointPositionsMatchForwardKinematicsOfTheRetargetedBvh) {
   ASSERT_EQ(run_footfall("'" + cfg.string() + "'", &output), 0) << output;
   const fs::path dir = corpus.parent_path() / "out/good/07_12/aug-0/limb-vector-robust";
   int code = -1;
-  const std::string dump = run_capture("/usr/bin/python3 '" +
+  const std::string dump = test::run_command("/usr/bin/python3 '" +
                                            (test::source_dir() / "tests/io/exr/read_tensor_oiio.py").string() +
                                            "' '" + (dir / "motion.exr").string() + "'",
                                        &code);
@@ -368,7 +352,7 @@ TEST(Run, ExrheaderListsTheChannelsAndAttributesOfAnOutputTensor) {
   ASSERT_EQ(run_footfall("'" + cfg.string() + "'", &output), 0) << output;
   const fs::path tensor = corpus.parent_path() / "out/good/02_03/uniform-80/limb-vector-robust/motion.exr";
   int code = -1;
-  const std::string header = run_capture("/usr/bin/exrheader '" + tensor.string() + "' 2>&1", &code);
+  const std::string header = test::run_command("/usr/bin/exrheader '" + tensor.string() + "' 2>&1", &code);
   ASSERT_EQ(code, 0) << header;
   for (const char* needle :
        {"pos.x, 32-bit floating-point", "rot.w, 32-bit floating-point", "contact.left, 32-bit floating-point",

@@ -14,6 +14,7 @@
 #include "core/rotation.h"
 #include "core/skeleton.h"
 #include "io/exr/motion_tensor.h"
+#include "tests/test_support.h"
 
 namespace footfall::test {
 
@@ -75,21 +76,6 @@ struct TensorFixture {
                                {"method", "qu2012-lower-limb-vector"}};
   }
 };
-
-// Runs a command, returns its standard output (and sets *status to its exit status).
-inline std::string run_command(const std::string& command, int* status) {
-  std::string out;
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (!pipe) {
-    *status = -1;
-    return out;
-  }
-  char buffer[4096];
-  size_t n = 0;
-  while ((n = std::fread(buffer, 1, sizeof(buffer), pipe)) > 0) out.append(buffer, n);
-  *status = ::pclose(pipe);
-  return out;
-}
 
 inline bool executable_exists(const std::string& path) { return ::access(path.c_str(), X_OK) == 0; }
 
