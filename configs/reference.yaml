@@ -104,11 +104,14 @@ retarget:
       file: ../data/target.bvh
       units: auto
       joint_map: *every_role_auto
-    # A proportion spec. Each segment is a factor of the source's length (a number, or
-    # {factor: F}) or an absolute length ({length_m: L}, metres). Segments: thigh, shin,
-    # foot, toe, pelvis_width, spine, neck_head, upper_arm, forearm, hand. `uniform` (a
-    # factor, default 1.0) multiplies every segment given as a factor or not given; a
-    # length_m segment takes its length whatever uniform is.
+    # A proportion spec: the target-spec language of `footfall retarget --target` as a
+    # mapping (docs/method.md). Each segment is its OWN factor of the source's length (a
+    # number, or {factor: F}) or an absolute length (0.5m, or {length_m: L}, metres).
+    # Segments: thigh, shin, foot, toe, pelvis_width, spine, neck_head, upper_arm,
+    # forearm, hand. `uniform` (a factor, or leg-ratio: the target's leg length over the
+    # source's; default 1.0) applies to the segments NOT given: {uniform: 0.6, thigh: 0.5}
+    # makes the thigh half the source's and every other bone 60 %, exactly as
+    # --target thigh=0.5,uniform=0.6 does.
     - name: long-shin
       segments:
         uniform: 1.0
@@ -122,14 +125,15 @@ retarget:
         upper_arm: 1.0
         forearm: 1.0
         hand: 1.0
-    # A named preset: identity (the source itself), paper-table1 (the paper's Table 1
-    # target: thigh 0.195 m, shin 0.341 m, the rest scaled by the leg ratio), uniform-60,
+    # A named preset, each a named spec of the same language (core/proportions.h,
+    # `footfall retarget --help`): identity (the source itself), paper-table1 (the
+    # paper's Table 1 target: thigh=0.195m,shin=0.341m,uniform=leg-ratio), uniform-60,
     # uniform-80, uniform-120 (every bone at that percentage), long-legs, short-legs,
-    # long-shins, child (see core/proportions.h).
+    # long-shins, child.
     - preset: paper-table1
     # Random proportions for augmentation: `count` (required, 1..100000) targets drawn
-    # from `seed` by core's sampler (truncated normals, |z| <= 2; see
-    # pipeline/config_to_core.h). Per target: one overall body size, centred on
+    # from `seed` by core's sampler (truncated normals, |z| <= 2; see core::SampleSpec in
+    # core/proportions.h). Per target: one overall body size, centred on
     # (uniform_min + uniform_max) / 2 and kept within [uniform_min, uniform_max]; per
     # segment a factor of that size times (1 + segment_sigma z); thigh and shin factors
     # are kept within [uniform_min * segment_min, uniform_max * segment_max]

@@ -20,6 +20,11 @@ namespace footfall::core {
 // How translation channels combine with a joint's OFFSET. Files disagree: most add the
 // channels to the OFFSET, some (Bandai Namco) write the full translation in the channels.
 enum class TranslationConvention { Auto, AddToOffset, ReplaceOffset };
+// Spellings (configs, inspect): auto | add | replace.
+inline constexpr EnumName<TranslationConvention> kTranslationConventionNames[] = {
+    {TranslationConvention::Auto, "auto"},
+    {TranslationConvention::AddToOffset, "add"},
+    {TranslationConvention::ReplaceOffset, "replace"}};
 
 struct ClipInfo {
   std::string source_path;

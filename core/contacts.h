@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/schema.h"
 #include "core/kinematics.h"
 #include "core/leg_chain.h"
 
@@ -60,6 +61,19 @@ struct MetricThresholds {
   double skating_window_s = 0.25;  // GMD: 5 frames at 20 fps
   // PhysDiff / UHC tolerance for Penetrate and Float (and contact for Skate).
   double physdiff_tolerance_m = 0.005;
+
+  bool operator==(const MetricThresholds&) const = default;
+};
+
+// The thresholds a config may set (`metrics:`), with their names and ranges; every other
+// threshold keeps its default.
+inline constexpr NumberField<MetricThresholds> kMetricThresholdFields[] = {
+    {"contact_height_m", &MetricThresholds::contact_height_m, 0.0, 100.0, true},
+    {"contact_speed_m_s", &MetricThresholds::contact_speed_m_s, 0.0, 100.0, true},
+    {"penetration_m", &MetricThresholds::penetration_m, 0.0, 100.0, true},
+    {"floating_m", &MetricThresholds::floating_m, 0.0, 100.0, true},
+    {"sliding_speed_m_s", &MetricThresholds::sliding_speed_m_s, 0.0, 100.0, true},
+    {"drift_m", &MetricThresholds::drift_m, 0.0, 100.0, true},
 };
 
 // Source contacts, per frame, foot and point.

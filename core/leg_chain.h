@@ -37,6 +37,10 @@ struct LegChains {
 // "left.toe_tip", "right.hip", ...) to joint name. Roles not given are detected by name.
 // "left.toe" (or "right.toe") mapped to the empty string says the leg has no toe joint.
 using LegJointMap = std::map<std::string, std::string>;
+// Every role a LegJointMap may name (configs' `joint_map:` keys, --map ROLE=JOINT).
+inline constexpr std::array<std::string_view, 10> kLegJointRoles = {
+    "left.hip",  "left.knee",  "left.ankle",  "left.toe",  "left.toe_tip",
+    "right.hip", "right.knee", "right.ankle", "right.toe", "right.toe_tip"};
 
 // Finds hip, knee, ankle, toe and toe tip on each side.
 //

@@ -10,6 +10,7 @@
 
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -37,6 +38,20 @@ constexpr double kPlausibleLegMaxM = 1.1;
 
 // Candidate units for detection, metres per unit.
 constexpr double kCmuUnitM = 0.0254 / 0.45;  // CMU ASF "length 0.45": 1 unit = 1/0.45 inch
+
+// Named length units (configs `units:`, --units): metres per unit.
+struct NamedUnit {
+  std::string_view name;
+  double metres;
+};
+inline constexpr NamedUnit kNamedUnits[] = {{"m", 1.0},       {"cm", 0.01},     {"mm", 0.001},
+                                            {"inch", 0.0254}, {"ft", 0.3048},   {"cmu", kCmuUnitM}};
+// Metres per unit of a name above, nullopt for other names.
+constexpr std::optional<double> named_unit_m(std::string_view name) {
+  for (const NamedUnit& u : kNamedUnits)
+    if (u.name == name) return u.metres;
+  return std::nullopt;
+}
 
 struct UnitGuess {
   double unit_m = 1.0;        // metres per file unit

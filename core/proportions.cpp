@@ -1,6 +1,8 @@
 #include "core/proportions.h"
 
 #include <algorithm>
+#include <cassert>
+#include <charconv>
 #include <cmath>
 #include <random>
 #include <span>
@@ -9,9 +11,6 @@
 
 namespace footfall::core {
 namespace {
-
-constexpr std::array<std::string_view, kSegmentCount> kSegmentNames = {
-    "thigh", "shin", "foot", "toe", "pelvis_width", "spine", "neck_head", "upper_arm", "forearm", "hand", "uniform"};
 
 size_t idx(Segment s) { return static_cast<size_t>(s); }
 
@@ -238,41 +237,181 @@ Result<Skeleton> apply_proportions(const Skeleton& source, const LegChains& legs
   return out;
 }
 
-std::vector<std::string_view> proportion_preset_names() {
-  return {"identity", "paper-table1", "uniform-60", "long-legs", "short-legs", "long-shins", "child"};
+namespace {
+
+constexpr ProportionPreset kPresets[] = {
+    {"identity", "uniform=1", "every bone unchanged"},
+    {"paper-table1", "thigh=0.195m,shin=0.341m,uniform=leg-ratio",
+     "thigh 0.195 m, shin 0.341 m (the paper's Table 1), the rest by the leg-length ratio"},
+    {"uniform-60", "uniform=0.6", "every bone x 0.6 (the paper's Fig. 2)"},
+    {"uniform-80", "uniform=0.8", "every bone x 0.8"},
+    {"uniform-120", "uniform=1.2", "every bone x 1.2"},
+    {"long-legs", "thigh=1.15,shin=1.15", "thigh and shin x 1.15, the rest unchanged"},
+    {"short-legs", "thigh=0.85,shin=0.85", "thigh and shin x 0.85, the rest unchanged"},
+    {"long-shins", "thigh=0.9,shin=1.15", "thigh x 0.9, shin x 1.15: the thigh:shin ratio changes"},
+    {"child", "uniform=0.7,thigh=0.62,shin=0.62,pelvis_width=0.65,neck_head=0.85",
+     "a rough 7-year-old from an adult"},
+};
+
+Error invalid_spec(std::string message) { return make_error(ErrorCode::InvalidArgument, "", 0, 0, std::move(message)); }
+
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
+  return s;
 }
 
+std::string shortest(double v) {
+  char buf[32];
+  const auto [ptr, ec] = std::to_chars(buf, buf + sizeof buf, v);
+  return ec == std::errc() ? std::string(buf, ptr) : std::string("?");
+}
+
+std::string segment_list() {
+  std::string out;
+  for (std::string_view n : kSegmentNames) out += (out.empty() ? "" : ", ") + std::string(n);
+  return out;
+}
+
+Result<BodyProportions> parse_segment_list(std::string_view spec) {
+  BodyProportions out;
+  out.name = std::string(spec);
+  std::array<std::array<bool, 2>, kSegmentCount> seen{};
+  size_t start = 0;
+  while (start <= spec.size()) {
+    const size_t comma = std::min(spec.find(',', start), spec.size());
+    const std::string_view item = trim(spec.substr(start, comma - start));
+    start = comma + 1;
+    if (item.empty()) {
+      if (comma >= spec.size()) break;
+      return invalid_spec("empty item in target spec '" + std::string(spec) + "'");
+    }
+    const size_t eq = item.find('=');
+    if (eq == std::string_view::npos) return invalid_spec("target spec item '" + std::string(item) + "' is not SEGMENT=VALUE");
+    std::string name = ascii_lowercase(trim(item.substr(0, eq)));
+    std::replace(name.begin(), name.end(), '-', '_');
+    const bool right = name.ends_with(".right");
+    if (right) name.resize(name.size() - 6);
+    Segment segment{};
+    if (!parse_segment(name, &segment)) {
+      return invalid_spec("unknown segment '" + name + "' in target spec (" + segment_list() + ")");
+    }
+    if (right && !is_sided(segment)) return invalid_spec("segment '" + name + "' has no right side");
+    auto value = parse_segment_value(segment, trim(item.substr(eq + 1)));
+    if (!value.ok()) return value.error();
+    bool& once = seen[idx(segment)][right ? 1 : 0];
+    if (once) return invalid_spec("segment '" + name + (right ? ".right" : "") + "' given twice in target spec");
+    once = true;
+    if (right) {
+      if (value->kind != SegmentValue::Kind::Factor) return invalid_spec("'" + name + ".right' takes a factor");
+      out.right_factor[idx(segment)] = value->value;
+    } else if (auto st = set_segment_value(segment, *value, &out); !st.ok()) {
+      return st.error();
+    }
+    if (comma >= spec.size()) break;
+  }
+  return out;
+}
+
+}  // namespace
+
+Result<SegmentValue> parse_segment_value(Segment segment, std::string_view text) {
+  const std::string name(segment_name(segment));
+  text = trim(text);
+  if (segment == Segment::Uniform && ascii_lowercase(text) == "leg-ratio") {
+    return SegmentValue{SegmentValue::Kind::LegRatio, 1.0};
+  }
+  const bool metres = !text.empty() && (text.back() == 'm' || text.back() == 'M');
+  std::string_view number = metres ? text.substr(0, text.size() - 1) : text;
+  if (!number.empty() && number.front() == '+') number.remove_prefix(1);
+  double v = 0.0;
+  const auto [ptr, ec] = std::from_chars(number.data(), number.data() + number.size(), v);
+  if (number.empty() || ec != std::errc() || ptr != number.data() + number.size() || !std::isfinite(v)) {
+    return invalid_spec("segment '" + name + "' needs a factor (0.6)" +
+                        std::string(segment == Segment::Uniform ? " or leg-ratio" : " or a length in metres (0.195m)") +
+                        ", got '" + std::string(text) + "'");
+  }
+  const SegmentValue out{metres ? SegmentValue::Kind::LengthM : SegmentValue::Kind::Factor, v};
+  BodyProportions check;
+  if (auto st = set_segment_value(segment, out, &check); !st.ok()) return st.error();
+  return out;
+}
+
+Status set_segment_value(Segment segment, const SegmentValue& v, BodyProportions* p) {
+  const std::string name(segment_name(segment));
+  switch (v.kind) {
+    case SegmentValue::Kind::LegRatio:
+      if (segment != Segment::Uniform) return invalid_spec("leg-ratio applies to uniform only, not " + name);
+      p->uniform_from_leg_ratio = true;
+      p->factor[idx(segment)].reset();
+      return Ok{};
+    case SegmentValue::Kind::LengthM:
+      if (segment == Segment::Uniform) return invalid_spec("uniform takes a factor or leg-ratio, not a length in metres");
+      if (!(v.value > 0.0 && v.value <= kMaxSegmentLength_m)) {
+        return invalid_spec("the length of " + name + " must be " + range_text(0.0, kMaxSegmentLength_m, true) +
+                            " metres, got " + shortest(v.value));
+      }
+      p->set_length_m(segment, v.value);
+      return Ok{};
+    case SegmentValue::Kind::Factor:
+      if (!(v.value > 0.0 && v.value <= kMaxSegmentFactor)) {
+        return invalid_spec("the factor of " + name + " must be " + range_text(0.0, kMaxSegmentFactor, true) +
+                            ", got " + shortest(v.value));
+      }
+      p->set_factor(segment, v.value);
+      if (segment == Segment::Uniform) p->uniform_from_leg_ratio = false;
+      return Ok{};
+  }
+  return Ok{};
+}
+
+Result<BodyProportions> parse_proportion_spec(std::string_view spec) {
+  spec = trim(spec);
+  if (spec.empty()) return invalid_spec("empty target spec");
+  if (spec.find('=') == std::string_view::npos) {
+    auto preset = proportion_preset(spec);
+    if (preset.ok()) return preset;
+    return invalid_spec("unknown target '" + std::string(spec) + "': not a preset (" + proportion_preset_list() +
+                        "), not SEGMENT=VALUE pairs, not a .bvh/.asf file");
+  }
+  return parse_segment_list(spec);
+}
+
+std::string format_proportion_spec(const BodyProportions& p) {
+  std::string out;
+  auto add = [&](std::string item) { out += (out.empty() ? "" : ",") + item; };
+  for (int i = 0; i < kSegmentCount; ++i) {
+    const Segment seg = static_cast<Segment>(i);
+    const std::string name(segment_name(seg));
+    if (seg == Segment::Uniform) {
+      if (p.uniform_from_leg_ratio) add("uniform=leg-ratio");
+      else if (p.factor[idx(seg)]) add("uniform=" + shortest(*p.factor[idx(seg)]));
+      continue;
+    }
+    if (p.length_m[idx(seg)]) add(name + "=" + shortest(*p.length_m[idx(seg)]) + "m");
+    else if (p.factor[idx(seg)]) add(name + "=" + shortest(*p.factor[idx(seg)]));
+    if (p.right_factor[idx(seg)]) add(name + ".right=" + shortest(*p.right_factor[idx(seg)]));
+  }
+  return out.empty() ? "uniform=1" : out;
+}
+
+std::span<const ProportionPreset> proportion_presets() { return kPresets; }
+
 Result<BodyProportions> proportion_preset(std::string_view name) {
-  BodyProportions p;
-  p.name = std::string(name);
-  if (name == "identity") return p;
-  if (name == "paper-table1") {
-    p.set_length_m(Segment::Thigh, 0.195).set_length_m(Segment::Shin, 0.341);
-    p.uniform_from_leg_ratio = true;
+  for (const ProportionPreset& preset : kPresets) {
+    if (preset.name != name) continue;
+    auto p = parse_segment_list(preset.spec);
+    assert(p.ok() && "every preset is a valid spec");
+    p->name = std::string(name);
     return p;
   }
-  if (name == "uniform-60") {
-    p.set_factor(Segment::Uniform, 0.6);
-    return p;
-  }
-  if (name == "long-legs" || name == "short-legs" || name == "long-shins") {
-    const double thigh = name == "long-legs" ? 1.15 : name == "short-legs" ? 0.85 : 0.9;
-    const double shin = name == "short-legs" ? 0.85 : 1.15;
-    p.set_factor(Segment::Thigh, thigh).set_factor(Segment::Shin, shin);
-    return p;
-  }
-  if (name == "child") {
-    p.set_factor(Segment::Uniform, 0.70)
-        .set_factor(Segment::Thigh, 0.62)
-        .set_factor(Segment::Shin, 0.62)
-        .set_factor(Segment::PelvisWidth, 0.65)
-        .set_factor(Segment::NeckHead, 0.85);
-    return p;
-  }
+  return invalid_spec("unknown proportions preset '" + std::string(name) + "' (known: " + proportion_preset_list() + ")");
+}
+
+std::string proportion_preset_list() {
   std::string names;
-  for (std::string_view n : proportion_preset_names()) names += (names.empty() ? "" : ", ") + std::string(n);
-  return make_error(ErrorCode::InvalidArgument, "", 0, 0,
-                    "unknown proportions preset '" + std::string(name) + "' (known: " + names + ")");
+  for (const ProportionPreset& p : kPresets) names += (names.empty() ? "" : ", ") + std::string(p.name);
+  return names;
 }
 
 Status validate_sampling_spec(const SamplingSpec& spec) {
@@ -336,6 +475,54 @@ std::vector<BodyProportions> sample_proportions(std::uint64_t seed, int count, c
     out.push_back(std::move(p));
   }
   return out;
+}
+
+Status validate_sample_spec(const SampleSpec& spec) {
+  if (spec.count < 1 || spec.count > kMaxSampleCount) {
+    return make_error(ErrorCode::InvalidArgument, "", 0, 0,
+                      "sample: count must be from 1 to " + std::to_string(kMaxSampleCount) + ", got " +
+                          std::to_string(spec.count));
+  }
+  for (const NumberField<SampleSpec>& f : kSampleSpecNumbers) {
+    if (!in_range(f, spec.*f.member)) {
+      return make_error(ErrorCode::InvalidArgument, "", 0, 0,
+                        "sample: " + std::string(f.name) + " must be " + range_text(f.min, f.max, f.min_open) +
+                            ", got " + shortest(spec.*f.member));
+    }
+  }
+  if (spec.uniform_max < spec.uniform_min) {
+    return make_error(ErrorCode::InvalidArgument, "", 0, 0,
+                      "sample: uniform_max must be at least uniform_min (" + shortest(spec.uniform_min) + "), got " +
+                          shortest(spec.uniform_max));
+  }
+  return Ok{};
+}
+
+Result<std::vector<BodyProportions>> sample_bodies(const SampleSpec& spec, std::string_view name) {
+  if (auto st = validate_sample_spec(spec); !st.ok()) return st.error();
+  // SamplingSpec draws truncated normals (|z| <= 2) about 1; scaling every factor by the
+  // centre c keeps the body size within [uniform_min, uniform_max].
+  constexpr double kTruncate = 2.0;
+  const double centre = 0.5 * (spec.uniform_min + spec.uniform_max);
+  SamplingSpec s;
+  s.truncate_sigmas = kTruncate;
+  s.symmetric = spec.symmetric;
+  for (double& sigma : s.sigma) sigma = std::min(spec.segment_sigma, 0.49);
+  s.sigma[idx(Segment::Uniform)] = (spec.uniform_max - spec.uniform_min) / (2.0 * kTruncate * centre);
+  s.min_leg_factor = spec.uniform_min * spec.segment_min / centre;
+  s.max_leg_factor = spec.uniform_max * spec.segment_max / centre;
+  if (auto st = validate_sampling_spec(s); !st.ok()) return st.error();
+  std::vector<BodyProportions> bodies = sample_proportions(spec.seed, spec.count, s);
+  for (size_t i = 0; i < bodies.size(); ++i) {
+    BodyProportions& b = bodies[i];
+    b.name = std::string(name) + "-" + std::to_string(i);
+    for (auto& f : b.factor)
+      if (f) *f *= centre;
+    for (auto& f : b.right_factor)
+      if (f) *f *= centre;
+    if (!b.factor[idx(Segment::Uniform)]) b.set_factor(Segment::Uniform, centre);
+  }
+  return bodies;
 }
 
 Result<BodyProportions> proportions_from_skeleton(const Skeleton& source, const LegChains& source_legs,

@@ -23,11 +23,13 @@
 #include <array>
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "core/error.h"
+#include "core/schema.h"
 #include "core/leg_chain.h"
 #include "core/skeleton.h"
 
@@ -36,8 +38,9 @@ namespace footfall::core {
 enum class Segment { Thigh, Shin, Foot, Toe, PelvisWidth, Spine, NeckHead, UpperArm, Forearm, Hand, Uniform };
 constexpr int kSegmentCount = 11;
 
-// "thigh", "shin", "foot", "toe", "pelvis_width", "spine", "neck_head", "upper_arm",
-// "forearm", "hand", "uniform" (the names configs use).
+// The names configs and specs use, in enum order.
+inline constexpr std::array<std::string_view, kSegmentCount> kSegmentNames = {
+    "thigh", "shin", "foot", "toe", "pelvis_width", "spine", "neck_head", "upper_arm", "forearm", "hand", "uniform"};
 std::string_view segment_name(Segment segment);
 // Parses those names; false on anything else.
 bool parse_segment(std::string_view name, Segment* out);
@@ -57,11 +60,13 @@ struct BodyProportions {
   std::array<std::optional<double>, kSegmentCount> right_factor;
   // When true, the Uniform factor is the target's mean leg length (thigh + shin, after
   // their own factors or lengths) over the source's: "every other bone scaled by the
-  // leg-length ratio". Thigh and shin without a value then keep factor 1.
+  // leg-length ratio" (spec: uniform=leg-ratio). Thigh and shin without a value then keep
+  // factor 1.
   bool uniform_from_leg_ratio = false;
 
   BodyProportions& set_factor(Segment s, double f) { factor[static_cast<size_t>(s)] = f; return *this; }
   BodyProportions& set_length_m(Segment s, double m) { length_m[static_cast<size_t>(s)] = m; return *this; }
+  bool operator==(const BodyProportions&) const = default;
 };
 
 // Segment and side of the bone that ends at each joint (index = joint). Side: 0 left,
@@ -84,18 +89,68 @@ double segment_length_m(const Skeleton& skeleton, const std::vector<BoneSegment>
 // whose source length is zero.
 Result<Skeleton> apply_proportions(const Skeleton& source, const LegChains& legs, const BodyProportions& proportions);
 
-// Presets (InvalidArgument for other names):
+// ---------------------------------------------------------------------------------------
+// The target-spec language: one meaning on the command line, in configs and in Python
+// (docs/method.md, "Target bodies").
+//
+// A spec is a preset name or a comma-separated list SEGMENT=VALUE:
+//   SEGMENT  a segment_name() ('-' may stand for '_'), case-insensitive;
+//   VALUE    a factor of the SOURCE's segment length ("0.6"), or a length in metres with an
+//            "m" suffix ("0.195m"). uniform takes a factor, or "leg-ratio": the target's
+//            mean leg length (thigh + shin) over the source's.
+// A segment's value is its own: `thigh=0.5,uniform=0.6` makes the thigh half the
+// source's thigh, not 0.5 x 0.6. Segments not given take the uniform factor (default 1).
+// A config's `segments:` mapping is the same list: `{thigh: 0.5, uniform: 0.6}` (a value
+// may also be `0.195m`, `{factor: F}` or `{length_m: L}`).
+inline constexpr double kMaxSegmentFactor = 10.0;   // factors lie in (0, 10]
+inline constexpr double kMaxSegmentLength_m = 5.0;  // lengths lie in (0, 5] metres
+
+// One segment's value as typed.
+struct SegmentValue {
+  enum class Kind { Factor, LengthM, LegRatio };
+  Kind kind = Kind::Factor;
+  double value = 1.0;  // factor or metres; unused for LegRatio
+};
+
+// Parses "0.6", "0.195m" or (uniform only) "leg-ratio". Errors (InvalidArgument, no file):
+// not a number, not finite, out of range, a length or leg-ratio where it does not apply.
+Result<SegmentValue> parse_segment_value(Segment segment, std::string_view text);
+// Checks v's range for segment and sets it on p (a factor, a length or, for Uniform,
+// uniform_from_leg_ratio). Errors as parse_segment_value.
+Status set_segment_value(Segment segment, const SegmentValue& v, BodyProportions* p);
+
+// A preset name or a SEGMENT=VALUE list (above); name = the spec text as given (trimmed).
+// Errors (InvalidArgument, no file): unknown preset or segment, a missing '=', a bad
+// value, a segment given twice, an empty spec.
+Result<BodyProportions> parse_proportion_spec(std::string_view spec);
+
+// The canonical spec of p in the language above (segments in enum order, shortest
+// round-trip numbers): parse_proportion_spec(format_proportion_spec(p)) gives p's values
+// back. right_factor values are written as "<segment>.right=F". "uniform=1" for identity.
+std::string format_proportion_spec(const BodyProportions& p);
+
+// Presets: named specs of the same language, so a preset is exactly its spec.
+struct ProportionPreset {
+  std::string_view name;
+  std::string_view spec;
+  std::string_view description;
+};
 //   identity      every bone unchanged
 //   paper-table1  thigh 0.195 m, shin 0.341 m (the paper's Table 1 target); every other
 //                 bone by the leg-length ratio (0.536 m / source leg length)
-//   uniform-60    every bone at 60 % (the paper's Fig. 2: same proportions)
+//   uniform-60 / uniform-80 / uniform-120   every bone at 60 / 80 / 120 % (the paper's
+//                 Fig. 2: same proportions)
 //   long-legs     thigh and shin x 1.15, the rest unchanged
 //   short-legs    thigh and shin x 0.85, the rest unchanged
 //   long-shins    thigh x 0.9, shin x 1.15: the thigh:shin ratio changes
 //   child         a rough 7-year-old from an adult: uniform 0.70, thigh and shin 0.62,
 //                 pelvis width 0.65, neck and head 0.85
+std::span<const ProportionPreset> proportion_presets();
+// The preset's proportions (name = the preset's name). InvalidArgument for other names,
+// listing the known ones.
 Result<BodyProportions> proportion_preset(std::string_view name);
-std::vector<std::string_view> proportion_preset_names();
+// "identity, paper-table1, ..." (messages, --help).
+std::string proportion_preset_list();
 
 // Seeded random bodies for augmentation.
 // For each target: a body size s = 1 + sigma[Uniform] * z0, and per segment
@@ -126,6 +181,39 @@ Status validate_sampling_spec(const SamplingSpec& spec);
 // SplitMix64 of seed and i) through IEEE-754 adds, multiplies and divides only.
 // Returns an empty vector when count <= 0 or the spec is invalid (validate it first).
 std::vector<BodyProportions> sample_proportions(std::uint64_t seed, int count, const SamplingSpec& spec);
+
+// The sample spec of configs and Python (`sample: {count, seed, ...}`): `count` bodies
+// from `seed`. The body size s lies in [uniform_min, uniform_max] (a truncated normal about
+// c = (uniform_min + uniform_max) / 2 with sigma (uniform_max - uniform_min) / (4 c),
+// |z| <= 2); every other segment's factor is s * (1 + segment_sigma z) (segment_sigma
+// capped at 0.49 so factors stay positive), and thigh and shin factors are kept within
+// [uniform_min * segment_min, uniform_max * segment_max]. symmetric: left and right share
+// one draw. Body i depends only on (seed, i).
+struct SampleSpec {
+  int count = 0;  // 1 .. kMaxSampleCount
+  std::uint64_t seed = 0;
+  double uniform_min = 0.8;
+  double uniform_max = 1.2;
+  double segment_sigma = 0.05;
+  double segment_min = 0.8;
+  double segment_max = 1.2;
+  bool symmetric = true;
+
+  bool operator==(const SampleSpec&) const = default;
+};
+inline constexpr int kMaxSampleCount = 100000;
+inline constexpr NumberField<SampleSpec> kSampleSpecNumbers[] = {
+    {"uniform_min", &SampleSpec::uniform_min, 0.0, 10.0, true},
+    {"uniform_max", &SampleSpec::uniform_max, 0.0, 10.0, true},
+    {"segment_sigma", &SampleSpec::segment_sigma, 0.0, 1.0},
+    {"segment_min", &SampleSpec::segment_min, 0.0, 1.0, true},
+    {"segment_max", &SampleSpec::segment_max, 1.0, 10.0},
+};
+// InvalidArgument naming the field: count out of range, a number out of its range,
+// uniform_max < uniform_min.
+Status validate_sample_spec(const SampleSpec& spec);
+// The spec's bodies, named "<name>-<i>" (i from 0). Errors: validate_sample_spec's.
+Result<std::vector<BodyProportions>> sample_bodies(const SampleSpec& spec, std::string_view name);
 
 // The proportions that turn `source` into `target` (same body plan, possibly another
 // naming: segments are found on each skeleton with its own legs): per segment the ratio

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "core/schema.h"
 #include "core/skeleton.h"
 
 namespace footfall::core {
@@ -16,6 +17,13 @@ namespace footfall::core {
 enum class SourceFormat { Bvh, AsfAmc };
 enum class AngleUnit { Degrees, Radians };
 enum class UpAxis { Y, Z, NegY, NegZ, X, NegX };
+
+// Spellings (configs, --up): bvh | asf-amc; y z -y -z x -x.
+inline constexpr EnumName<SourceFormat> kSourceFormatNames[] = {{SourceFormat::Bvh, "bvh"},
+                                                                {SourceFormat::AsfAmc, "asf-amc"}};
+inline constexpr EnumName<UpAxis> kUpAxisNames[] = {{UpAxis::Y, "y"},     {UpAxis::Z, "z"},
+                                                    {UpAxis::NegY, "-y"}, {UpAxis::NegZ, "-z"},
+                                                    {UpAxis::X, "x"},     {UpAxis::NegX, "-x"}};
 
 struct RawJoint {
   Joint joint;        // name, parent, offset (file units), channels, orders, axis, end_site

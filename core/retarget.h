@@ -27,6 +27,7 @@
 #include "core/clip.h"
 #include "core/error.h"
 #include "core/kinematics.h"
+#include "core/schema.h"
 #include "core/leg_chain.h"
 #include "core/motion.h"
 #include "core/skeleton.h"
@@ -41,6 +42,15 @@ enum class RetargetMethod { Copy, RootScale, LimbVector };
 //           interpolation between order statistics). A few glitch frames (fewer than
 //           p * frames) cannot move the whole clip up or down.
 enum class GroundMatch { Paper, Robust };
+
+// Spellings (configs, --method, --ground-match, output folders): copy | root-scale |
+// limb-vector; paper | robust.
+inline constexpr EnumName<RetargetMethod> kRetargetMethodNames[] = {
+    {RetargetMethod::Copy, "copy"}, {RetargetMethod::RootScale, "root-scale"}, {RetargetMethod::LimbVector, "limb-vector"}};
+inline constexpr EnumName<GroundMatch> kGroundMatchNames[] = {{GroundMatch::Paper, "paper"},
+                                                              {GroundMatch::Robust, "robust"}};
+inline std::string_view method_name(RetargetMethod m) { return enum_name<RetargetMethod>(kRetargetMethodNames, m); }
+inline std::string_view ground_match_name(GroundMatch g) { return enum_name<GroundMatch>(kGroundMatchNames, g); }
 
 struct RetargetOptions {
   RetargetMethod method = RetargetMethod::LimbVector;

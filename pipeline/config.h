@@ -27,9 +27,13 @@
 #include <vector>
 
 #include "core/clip.h"
+#include "core/contacts.h"
 #include "core/error.h"
 #include "core/leg_chain.h"
+#include "core/proportions.h"
 #include "core/raw_clip.h"
+#include "core/retarget.h"
+#include "io/exr/exr_options.h"
 
 namespace footfall::pipeline {
 
@@ -64,8 +68,6 @@ struct ClipSettings {
   bool operator==(const ClipSettings&) const = default;
 };
 
-enum class InputFormat { Bvh, AsfAmc };  // YAML: bvh | asf-amc
-
 // A folder to scan, with settings for every clip below it.
 struct InputRoot {
   std::string path;        // absolute after loading; YAML: a string, or a mapping with `path`
@@ -85,7 +87,7 @@ struct FileOverride {
 struct InputsConfig {
   std::vector<InputRoot> roots;  // no default; `--input` replaces them
   std::vector<std::string> globs{"**/*.bvh", "**/*.amc"};
-  std::vector<InputFormat> formats{InputFormat::Bvh, InputFormat::AsfAmc};
+  std::vector<core::SourceFormat> formats{core::SourceFormat::Bvh, core::SourceFormat::AsfAmc};  // core::kSourceFormatNames
   ClipSettings clip;                     // settings for every clip
   std::vector<FileOverride> files;       // applied in order; later matches win
 
@@ -106,49 +108,6 @@ struct NormaliseConfig {
 // ---------------------------------------------------------------------------------------
 // Retargeting
 
-// Body segments of a proportion spec, as core/proportions names them.
-enum class Segment {
-  Thigh, Shin, Foot, Toe, PelvisWidth, Spine, NeckHead, UpperArm, Forearm, Hand
-};
-inline constexpr int kSegmentCount = 10;
-
-// A segment's target: a factor of the source's length, or an absolute length in metres.
-struct SegmentValue {
-  enum class Kind { Factor, LengthM };
-  Kind kind = Kind::Factor;
-  double value = 1.0;  // factor (> 0) or length in metres (> 0)
-
-  bool operator==(const SegmentValue&) const = default;
-};
-
-// `segments:` target. A segment's final factor is uniform * its own factor; a segment
-// given as length_m takes that length whatever uniform is. Segments not given get uniform.
-struct ProportionSpec {
-  double uniform = 1.0;
-  std::array<SegmentValue, kSegmentCount> segments{};  // indexed by Segment
-
-  const SegmentValue& operator[](Segment s) const { return segments[static_cast<int>(s)]; }
-  SegmentValue& operator[](Segment s) { return segments[static_cast<int>(s)]; }
-  bool operator==(const ProportionSpec&) const = default;
-};
-
-// `sample:` target: `count` random proportion sets drawn from seed. Each sample draws one
-// overall factor uniformly in [uniform_min, uniform_max] and, per segment, a factor around 1
-// with relative standard deviation segment_sigma, clamped to [segment_min, segment_max].
-// symmetric: left and right share one draw. The sampler lives in core/proportions.
-struct SampleSpec {
-  int count = 0;                 // required, 1..100000
-  std::uint64_t seed = 0;
-  double uniform_min = 0.8;
-  double uniform_max = 1.2;
-  double segment_sigma = 0.05;
-  double segment_min = 0.8;
-  double segment_max = 1.2;
-  bool symmetric = true;
-
-  bool operator==(const SampleSpec&) const = default;
-};
-
 enum class TargetKind { File, Segments, Preset, Sample };
 
 // One entry of retarget.targets: exactly one of file, segments, preset, sample.
@@ -162,21 +121,20 @@ struct TargetConfig {
   std::string file;
   std::optional<double> file_unit_m;      // kind File: `units` of the file (nullopt = auto)
   core::LegJointMap file_joint_map;       // kind File: `joint_map` of the file
-  ProportionSpec segments;                // kind Segments
-  std::string preset;                     // kind Preset: one of known_presets()
-  SampleSpec sample;                      // kind Sample
+  // kind Segments: the target-spec language of core/proportions.h (`segments:` is the
+  // SEGMENT=VALUE list as a mapping; a value is the segment's own factor, not x uniform).
+  core::BodyProportions segments;
+  std::string preset;                     // kind Preset: one of core::proportion_presets()
+  core::SampleSpec sample;                // kind Sample (core/proportions.h)
 
   bool operator==(const TargetConfig&) const = default;
 };
 
-enum class RetargetMethod { Copy, RootScale, LimbVector };  // YAML: copy | root-scale | limb-vector
-enum class GroundMatch { Paper, Robust };                   // YAML: paper | robust
-
 struct RetargetConfig {
   std::vector<TargetConfig> targets;  // required, at least one
-  std::vector<RetargetMethod> methods{RetargetMethod::LimbVector};
+  std::vector<core::RetargetMethod> methods{core::RetargetMethod::LimbVector};  // core::kRetargetMethodNames
   // Step f variants to run; methods that do not match the ground (copy, root-scale) run once.
-  std::vector<GroundMatch> ground_match{GroundMatch::Robust};
+  std::vector<core::GroundMatch> ground_match{core::GroundMatch::Robust};  // core::kGroundMatchNames
   // Height of the ground plane in metres after normalisation (Y up). nullopt = auto: the
   // per-clip floor estimate (lowest foot point). YAML: a number or auto.
   std::optional<double> ground_height_m = 0.0;
@@ -187,33 +145,20 @@ struct RetargetConfig {
 };
 
 // ---------------------------------------------------------------------------------------
-// Metrics: the thresholds of core::MetricThresholds (core/contacts.h) a config may set,
-// with core's names and defaults (pipeline/config_to_core.h maps them).
-
-struct MetricThresholdsConfig {
-  double contact_height_m = 0.05;     // a foot point this close above its contact height...
-  double contact_speed_m_s = 0.30;    // ...and slower than this is in contact (source)
-  double penetration_m = 0.03;         // below the expected contact height by more: penetration
-  double floating_m = 0.03;            // above it during a source contact by more: floating
-  double sliding_speed_m_s = 0.25;    // horizontal speed in contact above this: sliding
-  double drift_m = 0.05;              // root off the scaled source root path by more: drift
-
-  bool operator==(const MetricThresholdsConfig&) const = default;
-};
-
-// ---------------------------------------------------------------------------------------
 // Outputs and run control
 
-enum class Artefact { Tensor, Trajectory, Bvh, Stats };  // YAML: tensor trajectory bvh stats
-enum class ExrPixelType { Float, Half };                 // YAML: float | half
-enum class ExrCompression { None, Zip, Zips, Piz, Rle };  // YAML: none zip zips piz rle
+enum class Artefact { Tensor, Trajectory, Bvh, Stats };
+inline constexpr core::EnumName<Artefact> kArtefactNames[] = {{Artefact::Tensor, "tensor"},
+                                                              {Artefact::Trajectory, "trajectory"},
+                                                              {Artefact::Bvh, "bvh"},
+                                                              {Artefact::Stats, "stats"}};
 
 struct OutputsConfig {
   std::string dir = "out";  // absolute after loading (relative to the config file's folder)
   std::vector<Artefact> artefacts{Artefact::Tensor, Artefact::Trajectory, Artefact::Bvh,
                                   Artefact::Stats};
-  ExrPixelType exr_pixel_type = ExrPixelType::Float;
-  ExrCompression exr_compression = ExrCompression::Zip;
+  io::ExrPixelType exr_pixel_type = io::ExrPixelType::Float;         // io::kExrPixelTypeNames
+  io::ExrCompression exr_compression = io::ExrCompression::Zip;      // io::kExrCompressionNames
 
   bool operator==(const OutputsConfig&) const = default;
 };
@@ -242,7 +187,9 @@ struct RunConfig {
   InputsConfig inputs;
   NormaliseConfig normalise;
   RetargetConfig retarget;
-  MetricThresholdsConfig metrics;
+  // `metrics:` sets the thresholds of core::kMetricThresholdFields; the others keep core's
+  // defaults.
+  core::MetricThresholds metrics;
   OutputsConfig outputs;
   RunOptions run;
   ConfigSource source;
@@ -330,20 +277,7 @@ std::string config_fingerprint(const RunConfig& config);
 // Sorted.
 std::vector<std::string> known_key_paths();
 
-// Preset names accepted by `preset:` (must match core/proportions).
-const std::vector<std::string>& known_presets();
-
-// YAML spellings.
-std::string_view to_string(InputFormat v);
-std::string_view to_string(Segment v);
-std::string_view to_string(RetargetMethod v);
-std::string_view to_string(GroundMatch v);
 std::string_view to_string(Artefact v);
-std::string_view to_string(ExrPixelType v);
-std::string_view to_string(ExrCompression v);
 std::string_view to_string(TargetKind v);
-
-// Metres per unit of the named units (m cm mm inch ft cmu), nullopt for other names.
-std::optional<double> named_unit_m(std::string_view name);
 
 }  // namespace footfall::pipeline

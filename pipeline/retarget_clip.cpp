@@ -18,12 +18,6 @@ core::Error invalid(std::string message, const std::string& file = "") {
   return core::make_error(core::ErrorCode::InvalidArgument, file, 0, 0, std::move(message));
 }
 
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
-  return s;
-}
-
 bool ends_with(std::string_view s, std::string_view suffix) {
   return s.size() >= suffix.size() && s.substr(s.size() - suffix.size()) == suffix;
 }
@@ -36,64 +30,6 @@ bool looks_like_file(const std::string& target) {
 }
 
 }  // namespace
-
-core::Result<core::BodyProportions> parse_proportion_spec(std::string_view spec) {
-  spec = trim(spec);
-  if (spec.empty()) return invalid("empty target spec");
-  if (spec.find('=') == std::string_view::npos) {
-    auto preset = core::proportion_preset(spec);
-    if (preset.ok()) return preset;
-    std::string names;
-    for (std::string_view n : core::proportion_preset_names()) names += (names.empty() ? "" : ", ") + std::string(n);
-    return invalid("unknown target '" + std::string(spec) + "': not a preset (" + names +
-                   "), not SEGMENT=VALUE pairs, not a .bvh/.asf file");
-  }
-  core::BodyProportions out;
-  out.name = std::string(spec);
-  std::array<bool, core::kSegmentCount> seen{};
-  size_t start = 0;
-  while (start <= spec.size()) {
-    const size_t comma = std::min(spec.find(',', start), spec.size());
-    const std::string_view item = trim(spec.substr(start, comma - start));
-    start = comma + 1;
-    if (item.empty()) {
-      if (comma >= spec.size()) break;
-      return invalid("empty item in target spec '" + std::string(spec) + "'");
-    }
-    const size_t eq = item.find('=');
-    if (eq == std::string_view::npos) {
-      return invalid("target spec item '" + std::string(item) + "' is not SEGMENT=VALUE");
-    }
-    std::string name = core::ascii_lowercase(trim(item.substr(0, eq)));
-    std::replace(name.begin(), name.end(), '-', '_');
-    core::Segment segment{};
-    if (!core::parse_segment(name, &segment)) {
-      return invalid("unknown segment '" + name +
-                     "' in target spec (thigh, shin, foot, toe, pelvis_width, spine, neck_head, upper_arm, "
-                     "forearm, hand, uniform)");
-    }
-    std::string_view value = trim(item.substr(eq + 1));
-    const bool metres = !value.empty() && (value.back() == 'm' || value.back() == 'M');
-    if (metres) value.remove_suffix(1);
-    double v = 0.0;
-    const auto [ptr, ec] = std::from_chars(value.data(), value.data() + value.size(), v);
-    if (ec != std::errc() || ptr != value.data() + value.size() || !std::isfinite(v) || !(v > 0.0)) {
-      return invalid("segment '" + name + "' needs a positive factor or a length like 0.195m, got '" +
-                     std::string(trim(item.substr(eq + 1))) + "'");
-    }
-    const size_t index = static_cast<size_t>(segment);
-    if (seen[index]) return invalid("segment '" + name + "' given twice in target spec");
-    seen[index] = true;
-    if (metres) {
-      if (segment == core::Segment::Uniform) return invalid("uniform takes a factor, not a length in metres");
-      out.set_length_m(segment, v);
-    } else {
-      out.set_factor(segment, v);
-    }
-    if (comma >= spec.size()) break;
-  }
-  return out;
-}
 
 core::Result<TargetSkeleton> read_target_skeleton(const std::string& path, const LoadOptions& options) {
   TargetSkeleton out;
@@ -143,7 +79,7 @@ core::Result<core::Skeleton> make_target_skeleton(const LoadedClip& source, cons
     proportions = *p;
     proportions.name = std::filesystem::path(target).stem().string();
   } else {
-    auto p = parse_proportion_spec(target);
+    auto p = core::parse_proportion_spec(target);
     if (!p.ok()) return p.error();
     proportions = *p;
   }
@@ -216,39 +152,6 @@ core::Result<core::ClipMetrics> measure_against_source(const LoadedClip& source,
   reference.ground_height_m = ground_height_m;
   return core::measure_retarget(source.poses, source_metrics.contacts, result.poses, dt,
                                 core::pelvis_joint(source.clip.skeleton, source.legs), reference, thresholds);
-}
-
-std::string_view method_name(core::RetargetMethod method) {
-  switch (method) {
-    case core::RetargetMethod::Copy: return "copy";
-    case core::RetargetMethod::RootScale: return "root-scale";
-    case core::RetargetMethod::LimbVector: return "limb-vector";
-  }
-  return "?";
-}
-
-std::string_view ground_match_name(core::GroundMatch rule) {
-  return rule == core::GroundMatch::Paper ? "paper" : "robust";
-}
-
-bool parse_method(std::string_view name, core::RetargetMethod* out) {
-  for (auto m : {core::RetargetMethod::Copy, core::RetargetMethod::RootScale, core::RetargetMethod::LimbVector}) {
-    if (name == method_name(m)) {
-      *out = m;
-      return true;
-    }
-  }
-  return false;
-}
-
-bool parse_ground_match(std::string_view name, core::GroundMatch* out) {
-  for (auto g : {core::GroundMatch::Paper, core::GroundMatch::Robust}) {
-    if (name == ground_match_name(g)) {
-      *out = g;
-      return true;
-    }
-  }
-  return false;
 }
 
 }  // namespace footfall::pipeline

@@ -19,16 +19,8 @@
 
 namespace footfall::pipeline {
 
-// Parses a proportion spec: a preset name (core::proportion_preset_names()) or a
-// comma-separated list SEGMENT=VALUE, SEGMENT one of core::segment_name() (thigh, shin,
-// foot, toe, pelvis_width, spine, neck_head, upper_arm, forearm, hand, uniform; '-' may
-// stand for '_'), VALUE a factor ("0.6") or a length in metres with an "m" suffix
-// ("0.195m"; uniform takes factors only). Example: "thigh=0.195m,shin=0.341m,uniform=0.6".
-// Errors (InvalidArgument, file = ""): an unknown name, a missing '=', a value that is
-// not a finite positive number, a segment given twice.
-core::Result<core::BodyProportions> parse_proportion_spec(std::string_view spec);
-
-// The target skeleton for a loaded source. target is a proportion spec (see above) or the
+// The target skeleton for a loaded source. target is a proportion spec
+// (core::parse_proportion_spec: a preset or SEGMENT=VALUE list) or the
 // path of a .bvh or .asf file whose skeleton's joints map onto the source's by leg chains
 // and arm names (core::proportions_from_skeleton; the file is read in metres). A value
 // that names an existing file, or ends in .bvh/.asf, is a file. Errors: the file's read
@@ -80,9 +72,5 @@ core::Result<core::ClipMetrics> measure_against_source(const LoadedClip& source,
                                                        double ground_height_m,
                                                        const core::MetricThresholds& thresholds = {});
 
-std::string_view method_name(core::RetargetMethod method);    // copy, root-scale, limb-vector
-std::string_view ground_match_name(core::GroundMatch rule);   // paper, robust
-bool parse_method(std::string_view name, core::RetargetMethod* out);
-bool parse_ground_match(std::string_view name, core::GroundMatch* out);
 
 }  // namespace footfall::pipeline

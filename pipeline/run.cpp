@@ -38,6 +38,7 @@
 #include "io/hash.h"
 #include "io/read_clip.h"
 #include "pipeline/config_to_core.h"
+#include "pipeline/targets.h"
 #include "pipeline/load_clip.h"
 #include "pipeline/retarget_clip.h"
 
@@ -54,152 +55,6 @@ double seconds_since(Clock::time_point t0) {
 }
 
 // ---------------------------------------------------------------------------------------
-// Targets
-
-// One resolved target: proportions, or a normalised target skeleton whose proportions are
-// measured against each source clip.
-struct ResolvedTarget {
-  std::string name;
-  std::string spec;  // human-readable, for headers and the manifest
-  std::optional<core::BodyProportions> proportions;
-  core::Skeleton skeleton;  // kind File
-  core::LegChains legs;     // kind File
-};
-
-std::string number_text(double v) { return fmt::format("{:.6g}", v); }
-
-std::string describe(const ProportionSpec& spec) {
-  std::string s = "segments uniform=" + number_text(spec.uniform);
-  for (int i = 0; i < kSegmentCount; ++i) {
-    const SegmentValue& v = spec.segments[static_cast<size_t>(i)];
-    if (v.kind == SegmentValue::Kind::LengthM) {
-      s += fmt::format(" {}={}m", to_string(static_cast<Segment>(i)), number_text(v.value));
-    } else if (v.value != 1.0) {
-      s += fmt::format(" {}={}", to_string(static_cast<Segment>(i)), number_text(v.value));
-    }
-  }
-  return s;
-}
-
-std::string describe(const core::BodyProportions& p) {
-  std::string s;
-  for (int i = 0; i < core::kSegmentCount; ++i) {
-    const auto seg = static_cast<core::Segment>(i);
-    if (p.length_m[static_cast<size_t>(i)]) s += fmt::format(" {}={}m", core::segment_name(seg), number_text(*p.length_m[static_cast<size_t>(i)]));
-    if (p.factor[static_cast<size_t>(i)]) s += fmt::format(" {}={}", core::segment_name(seg), number_text(*p.factor[static_cast<size_t>(i)]));
-    if (p.right_factor[static_cast<size_t>(i)]) s += fmt::format(" {}.right={}", core::segment_name(seg), number_text(*p.right_factor[static_cast<size_t>(i)]));
-  }
-  return s;
-}
-
-std::vector<ResolvedTarget> resolve_targets(const RunConfig& cfg, std::vector<ConfigError>* errors) {
-  std::vector<ResolvedTarget> out;
-  std::set<std::string> names;
-  const auto& targets = cfg.retarget.targets;
-  for (size_t i = 0; i < targets.size(); ++i) {
-    const TargetConfig& t = targets[i];
-    const std::string key = fmt::format("retarget.targets[{}]", i);
-    auto mark = [&](const std::string& k) {
-      auto it = cfg.source.key_marks.find(k);
-      return it == cfg.source.key_marks.end() ? SourceMark{} : it->second;
-    };
-    auto fail = [&](const std::string& k, const std::string& message) {
-      const SourceMark m = mark(k);
-      errors->push_back({k, m.line, m.column, message});
-    };
-    const std::string name = target_name(t, i);
-    switch (t.kind) {
-      case TargetKind::Preset: {
-        auto p = preset_proportions(t.preset);
-        if (!p.ok()) {
-          fail(key + ".preset", p.error().message);
-          continue;
-        }
-        ResolvedTarget r;
-        r.name = name;
-        r.proportions = *p;
-        r.spec = "preset " + t.preset;
-        out.push_back(std::move(r));
-        break;
-      }
-      case TargetKind::Segments: {
-        ResolvedTarget r;
-        r.name = name;
-        r.proportions = to_core(t.segments, name);
-        r.spec = describe(t.segments);
-        out.push_back(std::move(r));
-        break;
-      }
-      case TargetKind::Sample: {
-        auto bodies = sample_targets(t.sample, name);
-        if (!bodies.ok()) {
-          fail(key + ".sample", bodies.error().message);
-          continue;
-        }
-        for (size_t k = 0; k < bodies->size(); ++k) {
-          ResolvedTarget r;
-          r.name = (*bodies)[k].name;
-          r.spec = fmt::format("sample seed={} index={}:", t.sample.seed, k) + describe((*bodies)[k]);
-          r.proportions = std::move((*bodies)[k]);
-          out.push_back(std::move(r));
-        }
-        break;
-      }
-      case TargetKind::File: {
-        const std::string ext = core::ascii_lowercase(fs::path(t.file).extension().string());
-        if (ext != ".bvh" && ext != ".asf") {
-          fail(key + ".file", "target skeleton files must be .bvh or .asf: " + t.file);
-          continue;
-        }
-        LoadOptions options;
-        options.normalise.unit_m = t.file_unit_m;
-        options.joint_map = t.file_joint_map;
-        options.trim_frames = 0;
-        auto file = read_target_skeleton(t.file, options);
-        if (!file.ok()) {
-          fail(key + ".file", core::format_error(file.error()));
-          continue;
-        }
-        ResolvedTarget r;
-        r.name = name;
-        r.spec = "file " + fs::path(t.file).filename().string() + " sha256=" + file->sha256;
-        r.skeleton = std::move(file->skeleton);
-        r.legs = file->legs;
-        out.push_back(std::move(r));
-        break;
-      }
-    }
-  }
-  for (const ResolvedTarget& r : out) {
-    if (!names.insert(r.name).second) {
-      errors->push_back({"retarget.targets", 0, 0, "two targets share the name '" + r.name + "'; give one a `name`"});
-    }
-  }
-  return out;
-}
-
-// Method variants: (method, ground match, folder name).
-struct Variant {
-  core::RetargetMethod method;
-  core::GroundMatch ground;
-  std::string label;
-};
-
-std::vector<Variant> resolve_variants(const RetargetConfig& r) {
-  std::vector<Variant> out;
-  for (RetargetMethod m : r.methods) {
-    if (m == RetargetMethod::LimbVector) {
-      for (GroundMatch g : r.ground_match) {
-        out.push_back({core::RetargetMethod::LimbVector, to_core(g), "limb-vector-" + std::string(to_string(g))});
-      }
-    } else {
-      out.push_back({to_core(m), core::GroundMatch::Robust, std::string(to_string(m))});
-    }
-  }
-  return out;
-}
-
-// ---------------------------------------------------------------------------------------
 // Scan
 
 struct ClipTask {
@@ -212,9 +67,9 @@ struct ClipTask {
 
 bool format_enabled(const InputsConfig& in, const fs::path& p) {
   const std::string ext = core::ascii_lowercase(p.extension().string());
-  const auto has = [&](InputFormat f) { return std::find(in.formats.begin(), in.formats.end(), f) != in.formats.end(); };
-  if (ext == ".bvh") return has(InputFormat::Bvh);
-  if (ext == ".amc") return has(InputFormat::AsfAmc);
+  const auto has = [&](core::SourceFormat f) { return std::find(in.formats.begin(), in.formats.end(), f) != in.formats.end(); };
+  if (ext == ".bvh") return has(core::SourceFormat::Bvh);
+  if (ext == ".amc") return has(core::SourceFormat::AsfAmc);
   return false;
 }
 
@@ -748,8 +603,8 @@ struct ConvertStage {
       in.scale = res.scale;
       in.footfall_version = ctx->version;
       io::ExrOptions exr;
-      exr.pixel = to_io(cfg.outputs.exr_pixel_type);
-      exr.compression = to_io(cfg.outputs.exr_compression);
+      exr.pixel = cfg.outputs.exr_pixel_type;
+      exr.compression = cfg.outputs.exr_compression;
       auto bytes = io::encode_motion_tensor(in, exr);
       out->times.encode_s += seconds_since(t0);
       if (!bytes.ok()) {
@@ -789,7 +644,7 @@ struct ConvertStage {
       for (int f = 0; f < frames; ++f) in.distorted[static_cast<size_t>(f)] = metrics.flags[static_cast<size_t>(f)].distorted();
       in.title = job.task.id + " / " + target.name + " / " + variant.label;
       io::TrajectoryImageOptions opt;
-      opt.compression = to_io(cfg.outputs.exr_compression);
+      opt.compression = cfg.outputs.exr_compression;
       const std::string rel = dir + "trajectory.exr";
       std::error_code ec;
       fs::create_directories((ctx->out_dir / rel).parent_path(), ec);
@@ -999,7 +854,7 @@ RunOutcome run_pipeline(const RunRequest& req) {
     }
     if (!outcome.config_errors.empty()) return outcome;
 
-    ctx.thresholds = to_core(cfg.metrics);
+    ctx.thresholds = cfg.metrics;
     ctx.out_dir = fs::path(cfg.outputs.dir);
     ctx.fingerprint = config_fingerprint(cfg);
     ctx.version = req.footfall_version;

@@ -17,27 +17,12 @@
 
 namespace footfall::io {
 
-std::string_view exr_compression_name(ExrCompression c) {
-  switch (c) {
-    case ExrCompression::None: return "none";
-    case ExrCompression::Rle: return "rle";
-    case ExrCompression::Zips: return "zips";
-    case ExrCompression::Zip: return "zip";
-    case ExrCompression::Piz: return "piz";
-  }
-  return "none";
-}
+std::string_view exr_compression_name(ExrCompression c) { return core::enum_name<ExrCompression>(kExrCompressionNames, c); }
 
 bool parse_exr_compression(std::string_view text, ExrCompression* out) {
-  const std::string lower = core::ascii_lowercase(text);
-  for (ExrCompression c : {ExrCompression::None, ExrCompression::Rle, ExrCompression::Zips,
-                           ExrCompression::Zip, ExrCompression::Piz}) {
-    if (lower == exr_compression_name(c)) {
-      *out = c;
-      return true;
-    }
-  }
-  return false;
+  const auto c = core::parse_enum<ExrCompression>(kExrCompressionNames, core::ascii_lowercase(text));
+  if (c) *out = *c;
+  return c.has_value();
 }
 
 core::Status set_exr_global_thread_count(int count) {

@@ -10,6 +10,7 @@
 #include <string_view>
 
 #include "core/error.h"
+#include "core/schema.h"
 
 namespace footfall::io {
 
@@ -19,6 +20,13 @@ enum class ExrPixelType { Float, Half };
 
 // Lossless OpenEXR compressions only (the lossy ones would change the data).
 enum class ExrCompression { None, Rle, Zips, Zip, Piz };
+
+// Spellings (configs `outputs.exr`, --help): float | half; none rle zips zip piz.
+inline constexpr core::EnumName<ExrPixelType> kExrPixelTypeNames[] = {{ExrPixelType::Float, "float"},
+                                                                      {ExrPixelType::Half, "half"}};
+inline constexpr core::EnumName<ExrCompression> kExrCompressionNames[] = {
+    {ExrCompression::None, "none"}, {ExrCompression::Rle, "rle"}, {ExrCompression::Zips, "zips"},
+    {ExrCompression::Zip, "zip"},   {ExrCompression::Piz, "piz"}};
 
 // How the file reaches the disk. Both write to a temporary name in the target's folder and
 // rename it into place, so a killed run never leaves a file that looks finished.

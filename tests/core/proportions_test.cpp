@@ -132,7 +132,8 @@ TEST(Proportions, RejectsBadFactorsLengthsOfMissingSegmentsAndBrokenLegs) {
 
 TEST(Proportions, KnowsItsPresetsAndRejectsOthers) {
   const Skeleton s = make_humanoid();
-  for (std::string_view name : proportion_preset_names()) {
+  for (const ProportionPreset& preset : proportion_presets()) {
+    const std::string_view name = preset.name;
     auto p = proportion_preset(name);
     ASSERT_TRUE(p.ok()) << name;
     EXPECT_EQ(p->name, name);

@@ -28,7 +28,7 @@ std::string section_text(const RunConfig& c, const std::string& section) {
   }
   return out;
 }
-void PrintTo(const MetricThresholdsConfig& v, std::ostream* os) {
+void PrintTo(const core::MetricThresholds& v, std::ostream* os) {
   RunConfig c;
   c.metrics = v;
   *os << "\n" << section_text(c, "metrics");
@@ -183,7 +183,12 @@ TEST(ReferenceConfig, ValuesEqualTheDefaultsInCode) {
   TargetConfig spec_target;
   spec_target.kind = TargetKind::Segments;
   spec_target.name = cfg.retarget.targets[1].name;
-  spec_target.segments[Segment::Shin] = {SegmentValue::Kind::LengthM, 0.5};  // the example
+  // The example: every segment listed at factor 1 (its default), the shin at 0.5 m.
+  auto example = core::parse_proportion_spec(
+      "uniform=1,thigh=1,shin=0.5m,foot=1,toe=1,pelvis_width=1,spine=1,neck_head=1,upper_arm=1,forearm=1,hand=1");
+  ASSERT_TRUE(example.ok());
+  spec_target.segments = *example;
+  spec_target.segments.name.clear();
   EXPECT_EQ(cfg.retarget.targets[1], spec_target);
 
   EXPECT_EQ(cfg.retarget.targets[2].kind, TargetKind::Preset);
@@ -227,11 +232,10 @@ TEST(ShippedConfigs, PaperConfigIsThePapersExperiment) {
   ASSERT_EQ(cfg->inputs.roots.size(), 1u);
   EXPECT_EQ(cfg->inputs.roots[0].path,
             (configs_dir() / "../../shared/data/cmu-bvh").lexically_normal().string());
-  EXPECT_EQ(cfg->retarget.methods, (std::vector<RetargetMethod>{RetargetMethod::Copy,
-                                                                RetargetMethod::RootScale,
-                                                                RetargetMethod::LimbVector}));
+  EXPECT_EQ(cfg->retarget.methods, (std::vector<core::RetargetMethod>{core::RetargetMethod::Copy, core::RetargetMethod::RootScale,
+                                                                      core::RetargetMethod::LimbVector}));
   EXPECT_EQ(cfg->retarget.ground_match,
-            (std::vector<GroundMatch>{GroundMatch::Paper, GroundMatch::Robust}));
+            (std::vector<core::GroundMatch>{core::GroundMatch::Paper, core::GroundMatch::Robust}));
   ASSERT_EQ(cfg->retarget.targets.size(), 1u);
   EXPECT_EQ(cfg->retarget.targets[0].preset, "paper-table1");
   // 75 and 87 at 60 fps, the others at their header rate.
@@ -286,7 +290,7 @@ TEST(ConfigValues, MinimalConfigGetsEveryDefault) {
   const RunConfig def;
   EXPECT_EQ(cfg.inputs.globs, def.inputs.globs);
   EXPECT_EQ(cfg.inputs.clip, ClipSettings{});
-  EXPECT_EQ(cfg.retarget.methods, std::vector<RetargetMethod>{RetargetMethod::LimbVector});
+  EXPECT_EQ(cfg.retarget.methods, std::vector<core::RetargetMethod>{core::RetargetMethod::LimbVector});
   EXPECT_EQ(cfg.metrics, def.metrics);
   EXPECT_EQ(cfg.run, def.run);
   EXPECT_EQ(cfg.outputs.dir, "/cfg/dir/out");
@@ -340,8 +344,8 @@ TEST(ConfigValues, ClipSettingsParseEveryKind) {
   EXPECT_FALSE(cfg.retarget.ground_height_m.has_value());
   EXPECT_TRUE(cfg.retarget.anchor_first_frame);
   EXPECT_EQ(cfg.normalise.resample_fps, 30.0);
-  EXPECT_EQ(cfg.outputs.exr_pixel_type, ExrPixelType::Half);
-  EXPECT_EQ(cfg.outputs.exr_compression, ExrCompression::Piz);
+  EXPECT_EQ(cfg.outputs.exr_pixel_type, io::ExrPixelType::Half);
+  EXPECT_EQ(cfg.outputs.exr_compression, io::ExrCompression::Piz);
   EXPECT_EQ(cfg.run, (RunOptions{3, 2, true, true}));
 }
 
@@ -364,11 +368,12 @@ TEST(ConfigValues, TargetsOfEveryKindParse) {
   EXPECT_EQ(t[0].file_unit_m, 0.01);
   EXPECT_EQ(t[0].file_joint_map.at("left.hip"), "UpperLeg_L");
   EXPECT_EQ(t[1].kind, TargetKind::Segments);
-  EXPECT_EQ(t[1].segments.uniform, 0.9);
-  EXPECT_EQ(t[1].segments[Segment::Thigh], (SegmentValue{SegmentValue::Kind::Factor, 0.8}));
-  EXPECT_EQ(t[1].segments[Segment::Shin], (SegmentValue{SegmentValue::Kind::LengthM, 0.4}));
-  EXPECT_EQ(t[1].segments[Segment::Hand], (SegmentValue{SegmentValue::Kind::Factor, 1.1}));
-  EXPECT_EQ(t[1].segments[Segment::Foot], SegmentValue{});
+  const auto seg = [&](core::Segment s) { return static_cast<std::size_t>(s); };
+  EXPECT_EQ(t[1].segments.factor[seg(core::Segment::Uniform)], 0.9);
+  EXPECT_EQ(t[1].segments.factor[seg(core::Segment::Thigh)], 0.8);
+  EXPECT_EQ(t[1].segments.length_m[seg(core::Segment::Shin)], 0.4);
+  EXPECT_EQ(t[1].segments.factor[seg(core::Segment::Hand)], 1.1);
+  EXPECT_FALSE(t[1].segments.factor[seg(core::Segment::Foot)] || t[1].segments.length_m[seg(core::Segment::Foot)]);
   EXPECT_EQ(t[2].preset, "paper-table1");
   EXPECT_EQ(t[3].sample.count, 5);
   EXPECT_EQ(t[3].sample.seed, 42u);

@@ -214,7 +214,7 @@ TEST(RetargetRealData, OutputBvhLoadsInAssimpAndBackWithTheSameMetrics) {
 }
 
 TEST(ProportionSpec, ParsesFactorsAndLengthsInMetres) {
-  auto p = parse_proportion_spec("thigh=0.195m, shin=0.341m,uniform=0.6,pelvis-width=1.1");
+  auto p = core::parse_proportion_spec("thigh=0.195m, shin=0.341m,uniform=0.6,pelvis-width=1.1");
   ASSERT_TRUE(p.ok()) << core::format_error(p.error());
   EXPECT_DOUBLE_EQ(*p->length_m[static_cast<size_t>(core::Segment::Thigh)], 0.195);
   EXPECT_DOUBLE_EQ(*p->length_m[static_cast<size_t>(core::Segment::Shin)], 0.341);
@@ -224,7 +224,7 @@ TEST(ProportionSpec, ParsesFactorsAndLengthsInMetres) {
 }
 
 TEST(ProportionSpec, ReadsPresetNames) {
-  auto p = parse_proportion_spec("uniform-60");
+  auto p = core::parse_proportion_spec("uniform-60");
   ASSERT_TRUE(p.ok());
   EXPECT_DOUBLE_EQ(*p->factor[static_cast<size_t>(core::Segment::Uniform)], 0.6);
 }
@@ -233,7 +233,7 @@ TEST(ProportionSpec, RejectsUnknownSegmentsBadValuesAndRepeats) {
   for (const char* bad : {"tail=2", "thigh=-1", "thigh=0", "thigh=abc", "thigh", "thigh=0.2m,thigh=0.3",
                           "uniform=0.5m", "no-such-preset", "thigh=nanm", ""}) {
     SCOPED_TRACE(bad);
-    auto p = parse_proportion_spec(bad);
+    auto p = core::parse_proportion_spec(bad);
     ASSERT_FALSE(p.ok());
     EXPECT_EQ(p.error().code, core::ErrorCode::InvalidArgument);
   }

@@ -360,7 +360,7 @@ TEST(Run, ExrheaderListsTheChannelsAndAttributesOfAnOutputTensor) {
         "footfall:jointNames (type stringvector)", "footfall:parents (type floatvector)",
         "footfall:units (type string): \"m\"", "footfall:upAxis (type string): \"Y\"",
         "footfall:fps (type double): 30", "footfall:source (type string): \"good/02_03.amc\"",
-        "footfall:sourceSha256 (type string)", "footfall:target (type string): \"preset uniform-80\"",
+        "footfall:sourceSha256 (type string)", "footfall:target (type string): \"preset uniform-80: uniform=0.8\"",
         "footfall:method (type string): \"limb-vector-robust\"", "footfall:footfallVersion",
         "footfall:channelOrder", "compression (type compression): zip"}) {
     EXPECT_NE(header.find(needle), std::string::npos) << "missing: " << needle << "\n" << header;

@@ -32,7 +32,7 @@ footfall_cli_test(retarget_bad_target_spec_exits_2 2 "--target: unknown segment 
                   ARGS retarget ${clip} --target tail=2 -o ${FOOTFALL_CLI_OUT}/never.bvh)
 footfall_cli_test(retarget_unknown_preset_exits_2 2 "--target: unknown target 'giant'"
                   ARGS retarget ${clip} --target giant -o ${FOOTFALL_CLI_OUT}/never.bvh)
-footfall_cli_test(retarget_bad_method_exits_2 2 "--method must be copy, root-scale or limb-vector"
+footfall_cli_test(retarget_bad_method_exits_2 2 "--method must be one of copy, root-scale, limb-vector"
                   ARGS retarget ${clip} --target uniform-60 --method ik -o ${FOOTFALL_CLI_OUT}/never.bvh)
 footfall_cli_test(retarget_missing_file_exits_1 1 "no_such_clip\\.bvh.*error"
                   ARGS retarget ${PROJECT_SOURCE_DIR}/data/no_such_clip.bvh --target uniform-60

@@ -77,7 +77,7 @@ nlohmann::json to_json(const pipeline::LoadedClip& c, const std::string& path) {
                   {"source", core::value_source_name(c.normalise.up.source)},
                   {"agreement", c.normalise.up.agreement}};
   j["translation_convention"] =
-      c.clip.info.translation_convention == core::TranslationConvention::ReplaceOffset ? "replace" : "add";
+      core::enum_name<core::TranslationConvention>(core::kTranslationConventionNames, c.clip.info.translation_convention);
   nlohmann::json legs;
   for (int side = 0; side < 2; ++side) {
     const core::LegChain& leg = c.legs.legs[static_cast<size_t>(side)];
@@ -156,17 +156,13 @@ static const Registrar kInspect{
         options.skeleton_path = args->skeleton;
         if (args->unit_m > 0) options.normalise.unit_m = args->unit_m;
         if (!args->up.empty()) {
-          static const std::pair<const char*, core::UpAxis> kAxes[] = {
-              {"y", core::UpAxis::Y}, {"z", core::UpAxis::Z}, {"-y", core::UpAxis::NegY},
-              {"-z", core::UpAxis::NegZ}, {"x", core::UpAxis::X}, {"-x", core::UpAxis::NegX}};
-          bool found = false;
-          for (const auto& [n, a] : kAxes) {
-            if (args->up == n) { options.normalise.up_axis = a; found = true; }
-          }
-          if (!found) {
-            std::cerr << "footfall inspect: --up must be one of y, z, -y, -z, x, -x\n";
+          const auto axis = core::parse_enum<core::UpAxis>(core::kUpAxisNames, args->up);
+          if (!axis) {
+            std::cerr << "footfall inspect: --up must be one of "
+                      << core::enum_names_text<core::UpAxis>(core::kUpAxisNames) << "\n";
             return 2;
           }
+          options.normalise.up_axis = *axis;
         }
         if (args->fps > 0) options.fps = args->fps;
         if (args->trim >= 0) options.trim_frames = args->trim;

@@ -35,8 +35,8 @@ struct Variant {
 };
 
 std::string variant_name(const Variant& v) {
-  std::string s(pipeline::method_name(v.method));
-  if (v.ground_matters) s += fmt::format(" ({})", pipeline::ground_match_name(v.ground));
+  std::string s(core::method_name(v.method));
+  if (v.ground_matters) s += fmt::format(" ({})", core::ground_match_name(v.ground));
   return s;
 }
 
@@ -223,7 +223,7 @@ int run_results(const ResultsArgs& a) {
       if (v.method != core::RetargetMethod::LimbVector) continue;
       const core::InvariantSummary& s = run.invariants.summary;
       md += fmt::format("| {} | {} | {} | {} | {:.2e} | {:.2e} | {:.2e} | {:.2e} | {:.4f} | {:.4f} | {:+.4f} |\n",
-                        c.id, v.target, pipeline::ground_match_name(v.ground), s.unreachable_frames,
+                        c.id, v.target, core::ground_match_name(v.ground), s.unreachable_frames,
                         s.max_direction_error_deg, s.max_direction_error_all_deg, s.max_length_ratio_error, s.max_foot_orientation_error_deg,
                         s.source_min_toe_height_m, s.target_min_toe_height_m, run.result.ground_delta_m);
     }

@@ -31,25 +31,38 @@ struct RetargetArgs {
   bool quiet = false;
 };
 
-constexpr const char* kTargetHelp =
-    "Target body. A preset: paper-table1 (thigh 0.195 m, shin 0.341 m, the rest by the leg-length "
-    "ratio), uniform-60 (every bone x 0.6), identity, long-legs, short-legs, long-shins, child. Or an "
-    "inline spec SEGMENT=VALUE,... with segments thigh, shin, foot, toe, pelvis_width, spine, neck_head, "
-    "upper_arm, forearm, hand, uniform; VALUE a factor of the source's length (0.6) or a length in metres "
-    "with an m suffix (0.195m); segments not given take the uniform factor (default 1), e.g. "
-    "'thigh=0.195m,shin=0.341m,uniform=0.6'. Or a .bvh/.asf file whose skeleton maps onto the source's "
-    "(its segment lengths become the target's).";
+std::string target_help() {
+  std::string presets;
+  for (const core::ProportionPreset& p : core::proportion_presets()) {
+    presets += (presets.empty() ? "" : "; ") + std::string(p.name) + " (" + std::string(p.description) + ")";
+  }
+  std::string segments;
+  for (std::string_view n : core::kSegmentNames) segments += (segments.empty() ? "" : ", ") + std::string(n);
+  return "Target body. A preset: " + presets +
+         ". Or an inline spec SEGMENT=VALUE,... with segments " + segments +
+         "; VALUE a factor of the source's own segment length (0.6) or a length in metres with an m suffix "
+         "(0.195m), uniform also leg-ratio; a segment's value is its own (thigh=0.5,uniform=0.6 makes the thigh "
+         "half the source's), segments not given take the uniform factor (default 1); e.g. "
+         "'thigh=0.195m,shin=0.341m,uniform=0.6'. Or a .bvh/.asf file whose skeleton maps onto the source's "
+         "(its segment lengths become the target's). docs/method.md has the full language.";
+}
 
 int run_retarget(const RetargetArgs& a) {
   core::RetargetOptions options;
-  if (!pipeline::parse_method(a.method, &options.method)) {
-    std::cerr << "footfall retarget: --method must be copy, root-scale or limb-vector, got '" << a.method << "'\n";
+  const auto method = core::parse_enum<core::RetargetMethod>(core::kRetargetMethodNames, a.method);
+  if (!method) {
+    std::cerr << "footfall retarget: --method must be one of "
+              << core::enum_names_text<core::RetargetMethod>(core::kRetargetMethodNames) << ", got '" << a.method << "'\n";
     return 2;
   }
-  if (!pipeline::parse_ground_match(a.ground_match, &options.ground_match)) {
-    std::cerr << "footfall retarget: --ground-match must be paper or robust, got '" << a.ground_match << "'\n";
+  options.method = *method;
+  const auto ground = core::parse_enum<core::GroundMatch>(core::kGroundMatchNames, a.ground_match);
+  if (!ground) {
+    std::cerr << "footfall retarget: --ground-match must be one of "
+              << core::enum_names_text<core::GroundMatch>(core::kGroundMatchNames) << ", got '" << a.ground_match << "'\n";
     return 2;
   }
+  options.ground_match = *ground;
   options.ground_height_m = a.ground_height_m;
   options.anchor_first_frame = a.anchor_first_frame;
   // A spec (not a file) is checked before anything is read: a bad spec is a usage error.
@@ -57,7 +70,7 @@ int run_retarget(const RetargetArgs& a) {
   const bool is_file = lower_target.ends_with(".bvh") || lower_target.ends_with(".asf") ||
                        std::ifstream(a.target).good();
   if (!is_file) {
-    auto spec = pipeline::parse_proportion_spec(a.target);
+    auto spec = core::parse_proportion_spec(a.target);
     if (!spec.ok()) {
       std::cerr << "footfall retarget: --target: " << spec.error().message << "\n";
       return 2;
@@ -129,7 +142,7 @@ static const Registrar kRetarget{
     [](CLI::App& sub) -> RunFn {
       auto args = std::make_shared<RetargetArgs>();
       sub.add_option("input", args->input, "Source motion file (.bvh, or .amc with --skeleton)")->required();
-      sub.add_option("--target", args->target, kTargetHelp)->required();
+      sub.add_option("--target", args->target, target_help())->required();
       sub.add_option("--method", args->method,
                      "copy (rotations only), root-scale (+ root path x scale), limb-vector (all six steps; "
                      "default)");
