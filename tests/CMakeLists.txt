@@ -21,6 +21,13 @@ if(FOOTFALL_BUILD_TESTS)
 
   footfall_test_binary(footfall_core_tests core footfall_core footfall_io)
   footfall_test_binary(footfall_io_tests io footfall_io footfall_core)
+  # The BVH writer's geometry is checked against assimp's importer where libassimp-dev is
+  # installed (tests/io/bvh/bvh_assimp_geometry_test.cpp skips without it).
+  find_package(assimp CONFIG QUIET)
+  if(TARGET footfall_io_tests AND assimp_FOUND)
+    target_link_libraries(footfall_io_tests PRIVATE assimp::assimp)
+    target_compile_definitions(footfall_io_tests PRIVATE FOOTFALL_HAVE_ASSIMP=1)
+  endif()
   footfall_test_binary(footfall_pipeline_tests pipeline footfall_pipeline footfall_io footfall_core)
   if(TARGET footfall_pipeline_tests OR TARGET footfall_io_tests)
     foreach(t footfall_io_tests footfall_pipeline_tests)

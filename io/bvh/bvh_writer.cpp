@@ -139,18 +139,24 @@ std::string format_bvh(const core::Skeleton& skeleton, const std::vector<double>
 }
 
 core::Skeleton bvh_compatible_skeleton(const core::Skeleton& skeleton) {
+  using core::ChannelType;
   core::Skeleton out = skeleton;
-  for (core::Joint& joint : out.joints) {
-    const bool tilted = joint.axis_rotation.angularDistance(Eigen::Quaterniond::Identity()) > 1e-12;
+  for (size_t j = 0; j < out.joints.size(); ++j) {
+    core::Joint& joint = out.joints[j];
     joint.axis_rotation = Eigen::Quaterniond::Identity();
-    if (!tilted || !joint.has_rotation_channels()) continue;
-    std::vector<core::ChannelType> channels;
-    for (core::ChannelType c : joint.channels) {
-      if (core::is_position(c)) channels.push_back(c);
+    if (joint.end_site) continue;
+    std::vector<ChannelType> positions;
+    for (ChannelType c : joint.channels) {
+      if (core::is_position(c)) positions.push_back(c);
     }
+    const bool translated = !positions.empty() || j == 0;
+    if (translated && positions.size() != 3) {
+      positions = {ChannelType::XPosition, ChannelType::YPosition, ChannelType::ZPosition};
+    }
+    if (!translated && !joint.has_rotation_channels()) continue;
+    std::vector<ChannelType> channels = std::move(positions);
     for (core::Axis a : joint.rotation_order.axes) {
-      channels.push_back(static_cast<core::ChannelType>(static_cast<int>(core::ChannelType::XRotation) +
-                                                        static_cast<int>(a)));
+      channels.push_back(static_cast<ChannelType>(static_cast<int>(ChannelType::XRotation) + static_cast<int>(a)));
     }
     joint.channels = std::move(channels);
   }
@@ -160,9 +166,31 @@ core::Skeleton bvh_compatible_skeleton(const core::Skeleton& skeleton) {
 std::string format_bvh(const core::Skeleton& skeleton, const core::Motion& motion,
                        const BvhWriteOptions& options) {
   assert(motion.num_joints == skeleton.num_joints());
-  const core::Skeleton bvh = bvh_compatible_skeleton(skeleton);
-  return format_bvh(bvh, core::motion_to_channels(bvh, motion), motion.num_frames, motion.frame_time_s,
-                    options);
+  core::Skeleton bvh = bvh_compatible_skeleton(skeleton);
+  // Translation channels hold the full local translation (what assimp, Blender and the BVH
+  // convention read): motion_to_channels writes translation - OFFSET, so it is given zero
+  // offsets, which makes the values the motion's translations bit for bit.
+  core::Skeleton no_offsets = bvh;
+  for (core::Joint& joint : no_offsets.joints) joint.offset.setZero();
+  core::RawClip raw;
+  raw.values = core::motion_to_channels(no_offsets, motion);
+  raw.channels_per_frame = bvh.num_channels();
+  raw.declared_frames = motion.num_frames;
+  // Footfall's reader decides by detect_translation_convention whether translation
+  // channels replace the OFFSET. Where it would decide "add", the OFFSET is zeroed on every
+  // axis that has a translation channel: then adding and replacing give the same position,
+  // so every reader, ours included, reads the motion's translations.
+  raw.joints.reserve(bvh.joints.size());
+  for (const core::Joint& joint : bvh.joints) raw.joints.push_back({joint, 0});
+  if (motion.num_frames > 0 &&
+      core::detect_translation_convention(raw) != core::TranslationConvention::ReplaceOffset) {
+    for (core::Joint& joint : bvh.joints) {
+      for (core::ChannelType c : joint.channels) {
+        if (core::is_position(c)) joint.offset[static_cast<int>(core::channel_axis(c))] = 0.0;
+      }
+    }
+  }
+  return format_bvh(bvh, raw.values, motion.num_frames, motion.frame_time_s, options);
 }
 
 core::Status write_bvh_file(const std::string& path, const std::string& bvh_text) {

@@ -166,8 +166,9 @@ TEST(BvhRealData, MotionRoundTripKeepsJointPositions) {
     ASSERT_TRUE(clip.ok()) << core::format_error(clip.error());
     auto again = parse_bvh(format_bvh(clip->skeleton, clip->motion), "motion.bvh");
     ASSERT_TRUE(again.ok()) << core::format_error(again.error());
-    // format_bvh(Motion) writes translation channels relative to the OFFSET.
-    auto rebuilt = core::build_clip(*again, {core::TranslationConvention::AddToOffset, {}});
+    // format_bvh(Motion) writes full translations; Footfall reads them back as every
+    // command does, detecting the convention.
+    auto rebuilt = core::build_clip(*again);
     ASSERT_TRUE(rebuilt.ok()) << core::format_error(rebuilt.error());
     EXPECT_EQ(rebuilt->motion.num_frames, clip->motion.num_frames);
     EXPECT_EQ(rebuilt->motion.frame_time_s, clip->motion.frame_time_s);
