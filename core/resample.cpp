@@ -13,11 +13,12 @@ Result<Motion> resample_motion(const Motion& source, double fps_out) {
     return make_error(ErrorCode::InvalidArgument, "", 0, 0, "cannot resample a motion without frames");
   }
   const double dt_out = 1.0 / fps_out;
-  if (std::abs(dt_out - source.frame_time_s) <= 1e-12) return source;
+  if (std::abs(fps_out * source.frame_time_s - 1.0) <= kSameRateTolerance) return source;
 
   const double last_time_s = (source.num_frames - 1) * source.frame_time_s;
-  // Count grid times k * dt_out <= last_time_s (+1e-9 so a frame on the grid is kept).
-  const double span = (last_time_s + 1e-9) * fps_out;
+  // Grid times k * dt_out <= last_time_s + tolerance (see the header's frame-count rule).
+  const double tolerance_s = std::min(kSameRateTolerance * last_time_s, 0.5 * dt_out);
+  const double span = (last_time_s + tolerance_s) * fps_out;
   if (!(span < 2.0e9)) {
     return make_error(ErrorCode::TooLarge, "", 0, 0, "resampled motion would have too many frames");
   }
