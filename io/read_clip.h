@@ -1,5 +1,5 @@
-// Reads any supported motion file into a RawClip, choosing the reader by file extension:
-// .bvh (BVH), .amc (CMU AMC with its ASF skeleton). The one registration point for formats.
+// Reads any supported motion file into a RawClip through its format's ClipSource
+// (io/clip_source.h: .bvh, .amc with its ASF skeleton), chosen by file extension.
 #pragma once
 
 #include <string>
@@ -11,7 +11,7 @@
 
 namespace footfall::io {
 
-// True for file names a reader exists for (".bvh", ".amc"; case-insensitive).
+// True for file names a ClipSource reads (".bvh", ".amc"; case-insensitive).
 bool is_motion_file(std::string_view path);
 
 // Parses bytes already read from path. skeleton_path names the ASF for an AMC file ("" =
