@@ -8,9 +8,12 @@
 set -euo pipefail
 root="$(cd "$(dirname "$0")/../.." && pwd)"
 exe="${1:-$root/build/release/tools/footfall}"
-data="${2:-$root/../../shared/data}"
+data="${2:-$root/../shared/data}"
 runs="${3:-3}"
-[ -d "$data" ] || data=/work/shared/data
+if [ ! -d "$data" ]; then
+  echo "pipeline_bench: no corpus at $data (give DATA_DIR)" >&2
+  exit 2
+fi
 cfg="$root/tests/bench/pipeline_bench.yaml"
 out="$(mktemp -d /tmp/footfall-bench.XXXXXX)"
 trap 'rm -rf "$out"' EXIT
@@ -22,7 +25,11 @@ bench() {  # name, extra args...
   local walls=() rss=() cpu=()
   for ((i = 0; i < runs; i++)); do
     rm -rf "$out/run"
-    /usr/bin/time -v -o "$out/time.txt" "$exe" run "$cfg" --out "$out/run" "$@" > /dev/null 2> "$out/stderr.txt" || true
+    if ! /usr/bin/time -v -o "$out/time.txt" "$exe" run "$cfg" --out "$out/run" "$@" > /dev/null 2> "$out/stderr.txt"; then
+      echo "pipeline_bench: '$name' run $((i + 1)) failed:" >&2
+      cat "$out/stderr.txt" >&2
+      exit 1
+    fi
     walls+=("$(/usr/bin/python3 -c "import json;print(json.load(open('$out/run/run-log.json'))['wall_s'])")")
     rss+=("$(awk -F: '/Maximum resident set size/ {gsub(/ /,"",$2); print $2}' "$out/time.txt")")
     cpu+=("$(awk -F: '/Percent of CPU/ {gsub(/[ %]/,"",$2); print $2}' "$out/time.txt")")
