@@ -155,26 +155,16 @@ core::Status write_parts(const std::string& path, std::vector<PartToWrite>& part
     if (!bytes.ok()) return bytes.error();
     return write_file_atomic(path, bytes.value());
   }
-  namespace fs = std::filesystem;
-  const fs::path target(path);
-  std::error_code ec;
-  const fs::path tmp = temp_path_beside(path);
-  try {
-    write_all(tmp.string().c_str(), parts, std::max(0, options.threads));
-  } catch (const std::exception& e) {
-    fs::remove(tmp, ec);
-    return io_error(path, e.what());
-  } catch (...) {
-    fs::remove(tmp, ec);
-    return io_error(path, "unknown exception");
-  }
-  fs::rename(tmp, target, ec);
-  if (ec) {
-    std::error_code ignored;
-    fs::remove(tmp, ignored);
-    return io_error(path, "cannot rename into place: " + ec.message());
-  }
-  return core::Ok{};
+  return write_file_via_temp(path, [&](const std::string& tmp) -> core::Status {
+    try {
+      write_all(tmp.c_str(), parts, std::max(0, options.threads));
+    } catch (const std::exception& e) {
+      return io_error(path, e.what());
+    } catch (...) {
+      return io_error(path, "unknown exception");
+    }
+    return core::Ok{};
+  });
 }
 
 }  // namespace exr_detail
