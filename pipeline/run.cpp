@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -15,6 +16,7 @@
 #include <optional>
 #include <set>
 #include <sstream>
+#include <string_view>
 #include <thread>
 
 #include <fmt/format.h>
@@ -40,7 +42,9 @@
 #include "pipeline/config_to_core.h"
 #include "pipeline/targets.h"
 #include "pipeline/load_clip.h"
+#include "pipeline/output_tree.h"
 #include "pipeline/retarget_clip.h"
+#include "pipeline/scan.h"
 
 namespace footfall::pipeline {
 namespace {
@@ -52,67 +56,6 @@ using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-// ---------------------------------------------------------------------------------------
-// Scan
-
-struct ClipTask {
-  int index = 0;            // position in id order
-  std::string id;
-  std::string path;         // absolute input file
-  std::string rel_path;     // relative to its root, '/' separated
-  std::size_t root_index = 0;
-};
-
-bool format_enabled(const InputsConfig& in, const fs::path& p) {
-  const std::string ext = core::ascii_lowercase(p.extension().string());
-  const auto has = [&](core::SourceFormat f) { return std::find(in.formats.begin(), in.formats.end(), f) != in.formats.end(); };
-  if (ext == ".bvh") return has(core::SourceFormat::Bvh);
-  if (ext == ".amc") return has(core::SourceFormat::AsfAmc);
-  return false;
-}
-
-std::vector<ClipTask> scan_inputs(const RunConfig& cfg, const std::vector<std::string>& only) {
-  std::set<std::string> only_set;
-  for (const std::string& o : only) only_set.insert(fs::absolute(o).lexically_normal().string());
-  std::vector<ClipTask> tasks;
-  const auto& roots = cfg.inputs.roots;
-  for (std::size_t r = 0; r < roots.size(); ++r) {
-    const fs::path root(roots[r].path);
-    std::vector<ClipTask> found;
-    std::error_code ec;
-    for (fs::recursive_directory_iterator it(root, fs::directory_options::follow_directory_symlink, ec), end;
-         !ec && it != end; it.increment(ec)) {
-      if (!it->is_regular_file(ec)) continue;
-      const fs::path p = it->path();
-      const std::string rel = p.lexically_relative(root).generic_string();
-      if (!io::is_motion_file(rel) || !format_enabled(cfg.inputs, p)) continue;
-      const bool matched = std::any_of(cfg.inputs.globs.begin(), cfg.inputs.globs.end(),
-                                       [&](const std::string& g) { return glob_match(g, rel); });
-      if (!matched) continue;
-      const std::string abs = fs::absolute(p).lexically_normal().string();
-      if (!only_set.empty() && !only_set.count(abs)) continue;
-      ClipTask t;
-      t.path = abs;
-      t.rel_path = rel;
-      t.root_index = r;
-      std::string id = fs::path(rel).replace_extension().generic_string();
-      if (roots.size() > 1) id = root.filename().string() + "/" + id;
-      t.id = id;
-      found.push_back(std::move(t));
-    }
-    std::sort(found.begin(), found.end(), [](const ClipTask& a, const ClipTask& b) { return a.rel_path < b.rel_path; });
-    for (auto& t : found) tasks.push_back(std::move(t));
-  }
-  std::map<std::string, int> seen;
-  for (ClipTask& t : tasks) {
-    const int n = ++seen[t.id];
-    if (n > 1) t.id += "~" + std::to_string(n);
-  }
-  std::sort(tasks.begin(), tasks.end(), [](const ClipTask& a, const ClipTask& b) { return a.id < b.id; });
-  for (size_t i = 0; i < tasks.size(); ++i) tasks[i].index = static_cast<int>(i);
-  return tasks;
 }
 
 // ---------------------------------------------------------------------------------------
@@ -747,11 +690,13 @@ std::string csv_field(const std::string& s) {
 
 std::string g(double v) { return fmt::format("{:.6g}", v); }
 
+constexpr std::string_view kSummaryCsvHeader =
+    "clip,target,method,frames,scale,ground_delta_m,unreachable_frames,penetration_frames,penetration_share,"
+    "floating_frames,floating_share,sliding_frames,sliding_share,drift_frames,drift_share,distorted_frames,"
+    "distorted_share,penetration_max_m,floating_max_m,sliding_max_m_s,drift_max_m,foot_skating_ratio,phys_err_mm\n";
+
 std::string summary_csv(const std::vector<JobPtr>& jobs) {
-  std::string o =
-      "clip,target,method,frames,scale,ground_delta_m,unreachable_frames,penetration_frames,penetration_share,"
-      "floating_frames,floating_share,sliding_frames,sliding_share,drift_frames,drift_share,distorted_frames,"
-      "distorted_share,penetration_max_m,floating_max_m,sliding_max_m_s,drift_max_m,foot_skating_ratio,phys_err_mm\n";
+  std::string o(kSummaryCsvHeader);
   for (const JobPtr& j : jobs) {
     std::vector<SummaryRow> rows = j->rows;
     std::sort(rows.begin(), rows.end(), [](const SummaryRow& a, const SummaryRow& b) {
@@ -817,11 +762,148 @@ std::string report_md(const RunRequest& req, const RunContext& ctx, const std::v
     o += j->error ? "`" + core::format_error(*j->error) + "`\n" : std::string("not run (fail-fast)\n");
     std::string cmd = "footfall run " + shell_quote(req.config_arg.empty() ? req.config.source.path : req.config_arg);
     for (const std::string& in : req.input_args) cmd += " --input " + shell_quote(in);
-    cmd += " --only " + shell_quote(j->task.path) + " --out " + shell_quote((ctx.out_dir / "rerun").string());
+    cmd += " --only " + shell_quote(j->task.path) + " --out " + shell_quote(ctx.out_dir.string());
     o += "  re-run: `" + cmd + "`\n";
   }
   if (!any) o += "None.\n";
   return o;
+}
+
+// ---------------------------------------------------------------------------------------
+// --only: the previous run's clips join the corpus files
+
+// The rows of a summary.csv that summary_csv wrote, by clip id; nullopt if it is not one.
+// The numbers round-trip: 6 significant digits read back print as the same text.
+std::optional<std::map<std::string, std::vector<SummaryRow>>> rows_from_summary_csv(std::string_view text) {
+  if (!text.starts_with(kSummaryCsvHeader)) return std::nullopt;
+  std::vector<std::vector<std::string>> records;
+  std::vector<std::string> fields(1);
+  bool quoted = false;
+  for (std::size_t i = kSummaryCsvHeader.size(); i < text.size(); ++i) {
+    const char c = text[i];
+    if (quoted) {
+      if (c != '"') {
+        fields.back() += c;
+      } else if (i + 1 < text.size() && text[i + 1] == '"') {
+        fields.back() += '"';
+        ++i;
+      } else {
+        quoted = false;
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      fields.emplace_back();
+    } else if (c == '\n') {
+      records.push_back(std::move(fields));
+      fields.assign(1, "");
+    } else {
+      fields.back() += c;
+    }
+  }
+  if (quoted || fields.size() != 1 || !fields[0].empty()) return std::nullopt;  // no final newline
+  std::map<std::string, std::vector<SummaryRow>> out;
+  for (const std::vector<std::string>& f : records) {
+    if (f.size() != 23) return std::nullopt;
+    bool ok = true;
+    const auto num = [&](std::size_t k) {
+      double v = 0.0;
+      const auto [end, ec] = std::from_chars(f[k].data(), f[k].data() + f[k].size(), v);
+      ok &= ec == std::errc() && end == f[k].data() + f[k].size();
+      return v;
+    };
+    const auto count = [&](std::size_t k) {
+      int v = 0;
+      const auto [end, ec] = std::from_chars(f[k].data(), f[k].data() + f[k].size(), v);
+      ok &= ec == std::errc() && end == f[k].data() + f[k].size();
+      return v;
+    };
+    SummaryRow r;
+    r.target = f[1];
+    r.method = f[2];
+    r.frames = count(3);
+    r.scale = num(4);
+    r.ground_delta_m = num(5);
+    r.unreachable_frames = count(6);
+    core::FlagStats* flags[] = {&r.penetration, &r.floating, &r.sliding, &r.drift, &r.distorted};
+    for (std::size_t k = 0; k < 5; ++k) *flags[k] = {count(7 + 2 * k), num(8 + 2 * k)};
+    r.penetration_max_m = num(17);
+    r.floating_max_m = num(18);
+    r.sliding_max_m_s = num(19);
+    r.drift_max_m = num(20);
+    r.foot_skating_ratio = num(21);
+    r.phys_err_mm = num(22);
+    if (!ok) return std::nullopt;
+    out[f[0]].push_back(std::move(r));
+  }
+  return out;
+}
+
+std::optional<ClipStatus> status_from(const std::string& name) {
+  for (ClipStatus s : {ClipStatus::Converted, ClipStatus::Failed, ClipStatus::Skipped, ClipStatus::NotRun}) {
+    if (name == status_name(s)) return s;
+  }
+  return std::nullopt;
+}
+
+std::optional<core::Error> error_from(const json& j) {
+  if (!j.is_object() || !j.contains("code") || !j["code"].is_string()) return std::nullopt;
+  core::Error e;
+  bool known = false;
+  for (int c = 0; c <= static_cast<int>(core::ErrorCode::Internal) && !known; ++c) {
+    known = core::error_code_name(static_cast<core::ErrorCode>(c)) == j["code"].get<std::string>();
+    if (known) e.code = static_cast<core::ErrorCode>(c);
+  }
+  if (!known) return std::nullopt;
+  e.file = j.value("file", "");
+  e.line = j.value("line", 0);
+  e.column = j.value("column", 0);
+  e.message = j.value("message", "");
+  return e;
+}
+
+// The clips of the previous manifest (and rows of its summary.csv) that this run did not
+// re-run, as finished jobs, so that the corpus files describe the whole corpus. nullopt
+// when they cannot all be restored: then the corpus files must be left as they are.
+std::optional<std::vector<JobPtr>> carried_jobs(const json& manifest, std::string_view summary_csv_text,
+                                                const std::vector<JobPtr>& rerun) {
+  try {
+    auto rows = rows_from_summary_csv(summary_csv_text);
+    if (!rows || !manifest.contains("clips") || !manifest["clips"].is_array()) return std::nullopt;
+    std::set<std::string> rerun_ids;
+    for (const JobPtr& j : rerun) rerun_ids.insert(j->task.id);
+    std::vector<JobPtr> out;
+    for (const json& e : manifest["clips"]) {
+      auto job = std::make_shared<ClipJob>();
+      job->task.id = e.at("id").get<std::string>();
+      if (rerun_ids.count(job->task.id)) continue;
+      job->task.rel_path = e.at("input").get<std::string>();
+      job->task.path = (fs::path(e.at("root").get<std::string>()) / job->task.rel_path).lexically_normal().string();
+      const auto status = status_from(e.at("status").get<std::string>());
+      if (!status) return std::nullopt;
+      job->status = *status;
+      job->stage = e.value("stage", "record");
+      if (job->status == ClipStatus::Failed) {
+        job->error = error_from(e.value("error", json()));
+        if (!job->error) return std::nullopt;
+      }
+      if (auto it = rows->find(job->task.id); it != rows->end()) job->rows = it->second;
+      job->entry = e;
+      out.push_back(std::move(job));
+    }
+    return out;
+  } catch (const json::exception&) {
+    return std::nullopt;
+  }
+}
+
+void count_status(RunSummary& s, ClipStatus status) {
+  switch (status) {
+    case ClipStatus::Converted: ++s.converted; break;
+    case ClipStatus::Skipped: ++s.skipped; break;
+    case ClipStatus::Failed: ++s.failed; break;
+    case ClipStatus::NotRun: ++s.not_run; break;
+  }
 }
 
 std::string host_name() {
@@ -864,13 +946,34 @@ RunOutcome run_pipeline(const RunRequest& req) {
       ctx.want_bvh |= a == Artefact::Bvh;
       ctx.want_stats |= a == Artefact::Stats;
     }
-    std::vector<ClipTask> tasks = scan_inputs(cfg, req.only);
+    ScanResult scanned = scan_inputs(cfg, req.only);
+    if (!scanned.errors.empty()) {
+      outcome.config_errors = std::move(scanned.errors);
+      return outcome;
+    }
+    std::vector<ClipTask> tasks = std::move(scanned.tasks);
+    // The previous run's corpus files, read before anything is written: stale outputs are
+    // what it lists and this run does not; an --only run merges into it.
+    const auto previous_text = io::read_file_bytes((ctx.out_dir / "manifest.json").string());
+    const json previous = previous_text.ok() ? json::parse(*previous_text, nullptr, false) : json();
+    const bool have_previous = previous.is_object() && previous.contains("clips");
+    if (!req.only.empty() && have_previous && previous.value("config_fingerprint", "") != ctx.fingerprint) {
+      outcome.config_errors.push_back(
+          {"--only", 0, 0,
+           ctx.out_dir.string() + "/manifest.json was written with another config (fingerprint " +
+               previous.value("config_fingerprint", "?") + ", this run " + ctx.fingerprint +
+               "): re-run the whole corpus, or give --out another folder"});
+      return outcome;
+    }
     std::error_code ec;
     fs::create_directories(ctx.out_dir, ec);
     if (ec) {
       outcome.config_errors.push_back({"outputs.dir", 0, 0, "cannot create " + ctx.out_dir.string() + ": " + ec.message()});
       return outcome;
     }
+    std::vector<fs::path> roots;
+    for (const InputRoot& r : cfg.inputs.roots) roots.emplace_back(r.path);
+    outcome.summary.temp_files_removed = remove_temp_files(ctx.out_dir, roots);
 
     const int threads = cfg.run.threads > 0 ? cfg.run.threads : tbb::info::default_concurrency();
     tbb::global_control control(tbb::global_control::max_allowed_parallelism, static_cast<size_t>(threads));
@@ -921,12 +1024,7 @@ RunOutcome run_pipeline(const RunRequest& req) {
     s.clips = static_cast<int>(tasks.size());
     json clips = json::array();
     for (const JobPtr& j : results) {
-      switch (j->status) {
-        case ClipStatus::Converted: ++s.converted; break;
-        case ClipStatus::Skipped: ++s.skipped; break;
-        case ClipStatus::Failed: ++s.failed; break;
-        case ClipStatus::NotRun: ++s.not_run; break;
-      }
+      count_status(s, j->status);
       if (j->status == ClipStatus::Failed) s.failures.push_back({j->task.id, j->task.path, j->stage, *j->error});
       s.outputs += static_cast<int>(j->rows.size());
       if (j->status == ClipStatus::Converted) {
@@ -959,6 +1057,29 @@ RunOutcome run_pipeline(const RunRequest& req) {
       clips.push_back(std::move(e));
     }
 
+    // --only: the corpus files cover this run's clips and the previous manifest's others,
+    // or are not written at all when that cannot be done.
+    std::vector<JobPtr> corpus = results;
+    RunSummary corpus_counts = s;
+    if (!req.only.empty()) {
+      const auto csv = io::read_file_bytes((ctx.out_dir / "summary.csv").string());
+      const auto carried = have_previous && csv.ok() ? carried_jobs(previous, *csv, results) : std::nullopt;
+      if (!carried) {
+        s.corpus_files_written = false;
+        s.wall_s = seconds_since(wall0);
+        return outcome;
+      }
+      for (const JobPtr& j : *carried) {
+        ++corpus_counts.clips;
+        count_status(corpus_counts, j->status);
+        corpus_counts.outputs += static_cast<int>(j->rows.size());
+        clips.push_back(j->entry);
+        corpus.push_back(j);
+      }
+      std::sort(corpus.begin(), corpus.end(), [](const JobPtr& a, const JobPtr& b) { return a->task.id < b->task.id; });
+      std::sort(clips.begin(), clips.end(), [](const json& a, const json& b) { return a["id"] < b["id"]; });
+    }
+
     json manifest;
     manifest["footfall_version"] = ctx.version;
     manifest["config"] = cfg.source.path;
@@ -967,13 +1088,33 @@ RunOutcome run_pipeline(const RunRequest& req) {
     for (const ResolvedTarget& t : ctx.targets) manifest["targets"].push_back({{"name", t.name}, {"spec", t.spec}});
     manifest["methods"] = json::array();
     for (const Variant& v : ctx.variants) manifest["methods"].push_back(v.label);
-    manifest["counts"] = {{"clips", s.clips},     {"converted", s.converted}, {"skipped", s.skipped},
-                          {"failed", s.failed},   {"not_run", s.not_run},     {"outputs", s.outputs}};
+    const RunSummary& c = corpus_counts;
+    manifest["counts"] = {{"clips", c.clips},     {"converted", c.converted}, {"skipped", c.skipped},
+                          {"failed", c.failed},   {"not_run", c.not_run},     {"outputs", c.outputs}};
     manifest["clips"] = clips;
     manifest["timings"] = "run-log.json";
-    auto st1 = io::write_file_atomic((ctx.out_dir / "manifest.json").string(), manifest.dump(1) + "\n");
-    auto st2 = io::write_file_atomic((ctx.out_dir / "summary.csv").string(), summary_csv(results));
-    auto st3 = io::write_file_atomic((ctx.out_dir / "report.md").string(), report_md(req, ctx, results, s));
+    std::string manifest_text = manifest.dump(1) + "\n";
+    // What the previous manifest listed and this one does not: a full run removes it, before
+    // writing the new manifest (killed in between, the old one still lists what is left);
+    // any other run lists it under "stale", so a later full run can.
+    const auto before = previous_text.ok() ? listed_files(*previous_text) : std::nullopt;
+    const auto now = listed_files(manifest_text);
+    if (before && now && req.only.empty() && !req.keep_stale && s.not_run == 0) {
+      const StaleRemoval removed = remove_stale_outputs(ctx.out_dir, *before, *now);
+      s.stale_files_removed = removed.files;
+      s.stale_files_kept = removed.kept;
+    } else if (before && now) {
+      json stale = json::array();
+      for (const ListedFile& f : stale_files(ctx.out_dir, *before, *now))
+        stale.push_back({{"path", f.path}, {"sha256", f.sha256}, {"clip", f.clip_id}});
+      if (!stale.empty()) {
+        manifest["stale"] = std::move(stale);
+        manifest_text = manifest.dump(1) + "\n";
+      }
+    }
+    auto st1 = io::write_file_atomic((ctx.out_dir / "manifest.json").string(), manifest_text);
+    auto st2 = io::write_file_atomic((ctx.out_dir / "summary.csv").string(), summary_csv(corpus));
+    auto st3 = io::write_file_atomic((ctx.out_dir / "report.md").string(), report_md(req, ctx, corpus, c));
     s.wall_s = seconds_since(wall0);
 
     json log;

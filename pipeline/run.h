@@ -18,11 +18,30 @@
 // After the graph: OUT/manifest.json, OUT/summary.csv, OUT/report.md (all deterministic:
 // byte-identical whatever the thread count) and OUT/run-log.json (timings, host, threads:
 // the only file that differs between runs). Every file is written under a temporary name
-// and renamed when complete.
+// and renamed when complete (io/file_bytes.h: never over a directory, device or FIFO; a
+// symbolic link is written through).
 //
-// Clip ids: the input's path relative to its root without the extension ('/' separated);
-// with several roots, prefixed by the root folder's name; a clash gets "~2", "~3"... in
-// scan order. Method folders: copy, root-scale, limb-vector-robust, limb-vector-paper.
+// The output tree (pipeline/output_tree.h): before the graph, the temporary files that
+// interrupted runs left under OUT are removed. A full run (no --only, no clip left unrun by
+// fail_fast) then removes, before writing the new manifest, the outputs the previous
+// manifest listed that the new one does not (unless keep_stale), and the folders that
+// emptied; any other run lists them in the manifest's "stale" array, for a later full run
+// to remove: manifest.json is the truth about the tree. Only files an earlier manifest
+// lists, still holding the recorded bytes, are ever removed; a user's own files stay.
+//
+// --only re-runs some clips of the corpus: with an earlier manifest in OUT (written with the
+// same config fingerprint, else a config error), its other clips are carried over and the
+// corpus files are rewritten for the whole corpus; without one, the corpus files are not
+// written at all. Stale outputs are never removed by an --only run.
+//
+// Clip ids (pipeline/scan.h has the full rule): the input's path relative to its root
+// without the extension ('/' separated); with several roots, prefixed by the root folder's
+// name (with parent folders when two roots share a name); every component made safe as a
+// folder name ('.', '..', unsafe characters and Footfall's own file names never survive),
+// so OUT/<id> always lies inside OUT; unique ignoring case, a clash giving the later file a
+// "~<8 hex digits>" suffix from the hash of its own relative path. A run that matches no
+// clip is a config error. Method folders: copy, root-scale, limb-vector-robust,
+// limb-vector-paper.
 #pragma once
 
 #include <cstdint>
@@ -39,6 +58,8 @@ struct RunRequest {
   std::vector<std::string> only;    // input files to run (absolute, or relative to the
                                     // working directory); empty = every scanned file
   bool progress = false;            // one updating progress line on stderr
+  bool keep_stale = false;          // keep outputs the previous manifest listed and this run
+                                    // does not (default: a full run removes them)
   std::string footfall_version = "0.0.0";  // written into every tensor header
   // How the run was started, for the report's re-run commands: the config path and the
   // --input folders exactly as given on the command line.
@@ -81,6 +102,12 @@ struct RunSummary {
   StageTimes times;
   double wall_s = 0.0;
   std::string out_dir;
+  // false: an --only run with no earlier manifest to merge into; manifest.json, summary.csv,
+  // report.md and run-log.json were not written.
+  bool corpus_files_written = true;
+  int temp_files_removed = 0;   // left by interrupted runs
+  int stale_files_removed = 0;  // listed by the previous manifest, not by this one
+  std::vector<std::string> stale_files_kept;  // stale, but changed since Footfall wrote them
 };
 
 struct RunOutcome {

@@ -373,5 +373,208 @@ TEST(Run, ExrheaderListsTheChannelsAndAttributesOfAnOutputTensor) {
   fs::remove_all(corpus.parent_path());
 }
 
+// ---------------------------------------------------------------------------------------
+// The file system: what a run reads, what it writes, what it leaves behind.
+
+// A quick config: one target (two with extra_target), one method, stats and BVH only.
+fs::path write_quick_config(const fs::path& corpus, const std::string& roots, const std::string& out,
+                            bool extra_target = false, const std::string& extra = "") {
+  const fs::path cfg = corpus.parent_path() / "quick.yaml";
+  write_text(cfg, "version: 1\n"
+                  "inputs: {roots: [" + roots + "]}\n"
+                  "normalise: {resample_fps: 30}\n"
+                  "retarget:\n"
+                  "  targets: [{preset: uniform-80}" + std::string(extra_target ? ", {preset: long-legs}" : "") + "]\n"
+                  "  methods: [root-scale]\n"
+                  "outputs: {dir: '" + out + "', artefacts: [stats, bvh]}\n" + extra);
+  return cfg;
+}
+
+std::vector<std::string> manifest_ids(const fs::path& out) {
+  std::vector<std::string> ids;
+  const json manifest = json::parse(read_text(out / "manifest.json"));
+  for (const json& c : manifest["clips"]) ids.push_back(c["id"]);
+  return ids;
+}
+
+TEST(Run, ARunThatMatchesNoClipExitsTwoNamingRootsAndGlobsAndWritesNothing) {
+  REQUIRE_FOOTFALL_EXE();
+  const fs::path corpus = make_corpus("run-no-clip", false);
+  const fs::path out = corpus.parent_path() / "out";
+  const fs::path cfg = write_quick_config(corpus, "corpus", "out");
+  std::string output;
+  const fs::path empty = corpus.parent_path() / "empty";
+  fs::create_directories(empty);
+  EXPECT_EQ(run_footfall("'" + cfg.string() + "' --input '" + empty.string() + "'", &output), 2) << output;
+  EXPECT_NE(output.find("no input file matched"), std::string::npos) << output;
+  EXPECT_NE(output.find(empty.string()), std::string::npos) << output;
+  EXPECT_NE(output.find("**/*.bvh"), std::string::npos) << output;
+  EXPECT_FALSE(fs::exists(out));
+  fs::remove_all(corpus.parent_path());
+}
+
+// The re-run of one clip merges into the manifest: the corpus files come out as the full
+// run wrote them (one clip failed, so failures are restored too), never emptied.
+TEST(Run, AnOnlyReRunMergesIntoTheCorpusFilesAndAnOnlyOutsideTheCorpusExitsTwo) {
+  REQUIRE_FOOTFALL_EXE();
+  const fs::path corpus = make_corpus("run-only", true);
+  const fs::path cfg = write_quick_config(corpus, "corpus", "out");
+  const fs::path out = corpus.parent_path() / "out";
+  std::string output;
+  ASSERT_EQ(run_footfall("'" + cfg.string() + "'", &output), 1) << output;
+  const std::string manifest = read_text(out / "manifest.json"), summary = read_text(out / "summary.csv"),
+                    report = read_text(out / "report.md");
+  ASSERT_EQ(manifest_ids(out).size(), 5u);
+
+  EXPECT_EQ(run_footfall("'" + cfg.string() + "' --only '" + (corpus / "good" / "07_12.bvh").string() + "'", &output), 0)
+      << output;
+  EXPECT_EQ(read_text(out / "manifest.json"), manifest);
+  EXPECT_EQ(read_text(out / "summary.csv"), summary);
+  EXPECT_EQ(read_text(out / "report.md"), report);
+  // The failed clip's own re-run: exit 1, and still the same corpus files.
+  EXPECT_EQ(run_footfall("'" + cfg.string() + "' --only '" + (corpus / "bad" / "nan.bvh").string() + "'", &output), 1)
+      << output;
+  EXPECT_EQ(read_text(out / "manifest.json"), manifest);
+  EXPECT_EQ(read_text(out / "report.md"), report);
+
+  // Files that are not clips of the corpus: usage errors, nothing rewritten.
+  write_text(corpus.parent_path() / "stray.bvh", read_text(corpus / "good" / "07_12.bvh"));
+  write_text(corpus / "good" / "notes.txt", "not a clip");
+  for (const fs::path& stray : {corpus.parent_path() / "stray.bvh", corpus / "good" / "notes.txt"}) {
+    EXPECT_EQ(run_footfall("'" + cfg.string() + "' --only '" + stray.string() + "'", &output), 2) << output;
+    EXPECT_NE(output.find("--only"), std::string::npos) << output;
+    EXPECT_EQ(read_text(out / "manifest.json"), manifest);
+    EXPECT_EQ(read_text(out / "summary.csv"), summary);
+  }
+
+  // Into a folder with no manifest: the clip's outputs, no corpus files.
+  EXPECT_EQ(run_footfall("'" + cfg.string() + "' --only '" + (corpus / "good" / "07_12.bvh").string() + "' --out '" +
+                             (out / "rerun").string() + "'",
+                         &output),
+            0)
+      << output;
+  EXPECT_TRUE(fs::exists(out / "rerun" / "good" / "07_12" / "clip.json"));
+  EXPECT_FALSE(fs::exists(out / "rerun" / "manifest.json"));
+  EXPECT_FALSE(fs::exists(out / "rerun" / "summary.csv"));
+  EXPECT_NE(output.find("not written"), std::string::npos) << output;
+  fs::remove_all(corpus.parent_path());
+}
+
+// Every regular file under OUT, relative to it.
+std::set<std::string> files_under(const fs::path& out) {
+  std::set<std::string> files;
+  for (const auto& e : fs::recursive_directory_iterator(out)) {
+    if (e.is_regular_file()) files.insert(e.path().lexically_relative(out).generic_string());
+  }
+  return files;
+}
+
+// What the manifest lists, plus the corpus files themselves.
+std::set<std::string> manifest_files(const fs::path& out) {
+  std::set<std::string> files{"manifest.json", "summary.csv", "report.md", "run-log.json"};
+  const json manifest = json::parse(read_text(out / "manifest.json"));
+  for (const json& c : manifest["clips"]) {
+    if (c["status"] == "converted" || c["status"] == "skipped (up to date)")
+      files.insert(c["id"].get<std::string>() + "/clip.json");
+    for (const json& o : c.value("outputs", json::array())) files.insert(o["path"].get<std::string>());
+  }
+  for (const json& o : manifest.value("stale", json::array())) files.insert(o["path"].get<std::string>());
+  return files;
+}
+
+TEST(Run, AFullRunRemovesWhatTheManifestNoLongerListsButNeverAUsersFile) {
+  REQUIRE_FOOTFALL_EXE();
+  const fs::path corpus = make_corpus("run-stale", false);
+  const fs::path out = corpus.parent_path() / "out";
+  std::string output;
+  ASSERT_EQ(run_footfall("'" + write_quick_config(corpus, "corpus", "out", true).string() + "'", &output), 0) << output;
+  ASSERT_TRUE(fs::exists(out / "good/07_12/long-legs/root-scale/retargeted.bvh"));
+  write_text(out / "notes.txt", "mine");
+  write_text(out / "good/07_12/long-legs/root-scale/mine.txt", "mine too");
+
+  const auto footfalls_files = [&] {
+    std::set<std::string> on_disk = files_under(out);
+    on_disk.erase("notes.txt");
+    on_disk.erase("good/07_12/long-legs/root-scale/mine.txt");
+    return on_disk;
+  };
+  // The target dropped, with --keep-stale: everything stays, listed as stale.
+  const fs::path one = write_quick_config(corpus, "corpus", "out", false);
+  ASSERT_EQ(run_footfall("'" + one.string() + "' --keep-stale", &output), 0) << output;
+  EXPECT_TRUE(fs::exists(out / "good/02_03/long-legs/root-scale/stats.json"));
+  EXPECT_EQ(json::parse(read_text(out / "manifest.json"))["stale"].size(), 4u);
+  EXPECT_EQ(footfalls_files(), manifest_files(out)) << "the manifest is the truth about the tree";
+  // Without: the dropped target's outputs and emptied folders go; the user's files stay.
+  ASSERT_EQ(run_footfall("'" + one.string() + "'", &output), 0) << output;
+  EXPECT_NE(output.find("removed 4 stale outputs"), std::string::npos) << output;
+  EXPECT_FALSE(fs::exists(out / "good/02_03/long-legs"));
+  EXPECT_FALSE(fs::exists(out / "good/07_12/long-legs/root-scale/retargeted.bvh"));
+  EXPECT_TRUE(fs::exists(out / "good/07_12/long-legs/root-scale/mine.txt"));
+  EXPECT_TRUE(fs::exists(out / "notes.txt"));
+  EXPECT_FALSE(json::parse(read_text(out / "manifest.json")).contains("stale"));
+  EXPECT_EQ(footfalls_files(), manifest_files(out)) << "the manifest is the truth about the tree";
+
+  // A dropped artefact and a removed input go the same way.
+  fs::remove(corpus / "good" / "02_03.amc");
+  const std::string bvh_only = read_text(one);
+  write_text(one, bvh_only.substr(0, bvh_only.find("artefacts")) + "artefacts: [bvh]}\n");
+  ASSERT_EQ(run_footfall("'" + one.string() + "'", &output), 0) << output;
+  EXPECT_EQ(footfalls_files(), manifest_files(out));
+  EXPECT_FALSE(fs::exists(out / "good/02_03"));
+  fs::remove_all(corpus.parent_path());
+}
+
+TEST(Run, TemporaryFilesOfAKilledRunAreRemovedByTheNextRun) {
+  REQUIRE_FOOTFALL_EXE();
+  const fs::path corpus = make_corpus("run-tmp", false);
+  const fs::path out = corpus.parent_path() / "out";
+  const fs::path cfg = write_quick_config(corpus, "corpus", "out");
+  std::string output;
+  ASSERT_EQ(run_footfall("'" + cfg.string() + "'", &output), 0) << output;
+  // What kill -9 leaves: temporary files beside outputs.
+  write_text(out / "good/07_12/uniform-80/root-scale/retargeted.bvh.tmp-42", "half");
+  write_text(out / "good/new/uniform-80/root-scale/motion.exr.tmp-123456", "half");
+  write_text(out / "summary.csv.tmp-7", "half");
+  write_text(out / "backup.tmp-3", "a user's file");
+  ASSERT_EQ(run_footfall("'" + cfg.string() + "'", &output), 0) << output;
+  EXPECT_FALSE(fs::exists(out / "good/07_12/uniform-80/root-scale/retargeted.bvh.tmp-42"));
+  EXPECT_FALSE(fs::exists(out / "good/new/uniform-80/root-scale/motion.exr.tmp-123456"));
+  EXPECT_FALSE(fs::exists(out / "summary.csv.tmp-7"));
+  EXPECT_TRUE(fs::exists(out / "backup.tmp-3"));
+  fs::remove_all(corpus.parent_path());
+}
+
+TEST(Run, AnOutputFolderInsideAnInputRootIsNeverReadBack) {
+  REQUIRE_FOOTFALL_EXE();
+  const fs::path corpus = make_corpus("run-out-in-root", false);
+  const fs::path cfg = write_quick_config(corpus, "corpus", "corpus/out");
+  std::string output;
+  for (int run = 0; run < 3; ++run) {
+    ASSERT_EQ(run_footfall("'" + cfg.string() + "'", &output), 0) << output;
+    EXPECT_EQ(manifest_ids(corpus / "out"), (std::vector<std::string>{"good/02_03", "good/07_12"})) << "run " << run;
+  }
+  fs::remove_all(corpus.parent_path());
+}
+
+// Roots a/data (16_05, 16_05~2) and b/data (16_05): three clips, three ids, so an
+// incremental re-run finds all three up to date (two shared an id and overwrote each other).
+TEST(Run, ClipsWithClashingNamesAreAllUpToDateOnAnIncrementalReRun) {
+  REQUIRE_FOOTFALL_EXE();
+  const fs::path base = test::temp_dir("run-clash");
+  const fs::path clip = test::source_dir() / "data" / "cmu-bvh" / "07_12.bvh";
+  fs::create_directories(base / "a" / "data");
+  fs::create_directories(base / "b" / "data");
+  fs::copy_file(clip, base / "a" / "data" / "16_05.bvh");
+  fs::copy_file(clip, base / "a" / "data" / "16_05~2.bvh");
+  fs::copy_file(clip, base / "b" / "data" / "16_05.bvh");
+  const fs::path cfg = write_quick_config(base / "x", "a/data, b/data", "out", false, "run: {incremental: true}\n");
+  std::string output;
+  ASSERT_EQ(run_footfall("'" + cfg.string() + "'", &output), 0) << output;
+  EXPECT_EQ(manifest_ids(base / "out"), (std::vector<std::string>{"a/data/16_05", "a/data/16_05~2", "b/data/16_05"}));
+  ASSERT_EQ(run_footfall("'" + cfg.string() + "'", &output), 0) << output;
+  EXPECT_NE(output.find("3 clips: 0 converted, 3 up to date"), std::string::npos) << output;
+  fs::remove_all(base);
+}
+
 }  // namespace
 }  // namespace footfall::pipeline

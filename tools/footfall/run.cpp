@@ -25,6 +25,7 @@ struct RunArgs {
   int threads = -1;
   bool fail_fast = false;
   bool incremental = false;
+  bool keep_stale = false;
   bool print_config = false;
 };
 
@@ -48,6 +49,7 @@ int run_command(const RunArgs& args) {
   req.config = cfg;
   req.only = args.only;
   req.progress = isatty(2) != 0;
+  req.keep_stale = args.keep_stale;
   req.footfall_version = FOOTFALL_VERSION;
   req.config_arg = args.config;
   req.input_args = args.inputs;
@@ -58,9 +60,18 @@ int run_command(const RunArgs& args) {
   }
   const pipeline::RunSummary& s = outcome.summary;
   for (const pipeline::ClipFailure& f : s.failures) std::cerr << core::format_error(f.error) << "\n";
+  for (const std::string& kept : s.stale_files_kept)
+    std::cerr << fmt::format("footfall run: kept {}/{}: the previous manifest listed it, but it changed since\n",
+                             s.out_dir, kept);
+  std::string tidied;
+  if (s.stale_files_removed > 0) tidied += fmt::format("; removed {} stale outputs", s.stale_files_removed);
+  if (s.temp_files_removed > 0) tidied += fmt::format("; removed {} temporary files", s.temp_files_removed);
   std::cerr << fmt::format("footfall run: {} clips: {} converted, {} up to date, {} failed, {} not run; {} outputs "
-                           "in {:.2f} s -> {}/manifest.json\n",
-                           s.clips, s.converted, s.skipped, s.failed, s.not_run, s.outputs, s.wall_s, s.out_dir);
+                           "in {:.2f} s{} -> {}\n",
+                           s.clips, s.converted, s.skipped, s.failed, s.not_run, s.outputs, s.wall_s, tidied,
+                           s.corpus_files_written ? s.out_dir + "/manifest.json"
+                                                  : s.out_dir + " (no earlier manifest.json and summary.csv there to "
+                                                                "merge --only into: corpus files not written)");
   return pipeline::run_exit_code(outcome);
 }
 
@@ -79,10 +90,16 @@ const Registrar kRun{
       sub.add_option("--out", args->out, "Output folder; replaces the config's outputs.dir");
       sub.add_option("--threads", args->threads, "Worker threads (0 = all hardware threads); replaces run.threads")
           ->check(CLI::NonNegativeNumber);
-      sub.add_option("--only", args->only, "Run only this input file (repeatable; it must lie under an input root)");
+      sub.add_option("--only", args->only,
+                     "Run only this input file (repeatable; it must be a clip of the corpus). Its results are "
+                     "merged into OUT's manifest.json, summary.csv and report.md; with no manifest in OUT these "
+                     "are not written");
       sub.add_flag("--fail-fast", args->fail_fast, "Stop scheduling clips after the first failure (exit 1)");
       sub.add_flag("--incremental", args->incremental,
                    "Skip clips whose input, config fingerprint and outputs are unchanged (run.incremental)");
+      sub.add_flag("--keep-stale", args->keep_stale,
+                   "Keep the outputs the previous manifest listed that this run does not write (default: a "
+                   "full run removes them, so OUT holds only what manifest.json lists)");
       sub.add_flag("--print-config", args->print_config, "Print the effective config as YAML and exit");
       return [args] { return run_command(*args); };
     }};
