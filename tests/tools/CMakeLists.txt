@@ -41,3 +41,6 @@ footfall_cli_test(inspect_bundled_clip 0 "16_05\\.bvh.*joints: 31.*left leg: Lef
                   ARGS inspect ${clip})
 footfall_cli_test(inspect_bad_file_names_it 1 "bad_number\\.bvh:[0-9]+:[0-9]+: error"
                   ARGS inspect ${PROJECT_SOURCE_DIR}/tests/data/bvh/bad/bad_number.bvh)
+add_test(NAME cli.retarget_output_paths_stdout_links_fifos_devices_folders
+         COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:footfall> -DCLIP=${clip}
+                 -DDIR=${FOOTFALL_CLI_OUT}/write_safety -P ${CMAKE_CURRENT_SOURCE_DIR}/write_safety.cmake)

@@ -49,6 +49,10 @@ std::string target_help() {
 
 int run_retarget(const RetargetArgs& a) {
   core::RetargetOptions options;
+  if (a.output == "-" && a.stats == "-") {
+    std::cerr << "footfall retarget: only one of -o and --stats may be '-' (standard output)\n";
+    return 2;
+  }
   const auto method = core::parse_enum<core::RetargetMethod>(core::kRetargetMethodNames, a.method);
   if (!method) {
     std::cerr << "footfall retarget: --method must be one of "
@@ -94,8 +98,8 @@ int run_retarget(const RetargetArgs& a) {
     std::cerr << core::format_error(run.error()) << "\n";
     return 1;
   }
-  const core::Status written =
-      io::write_bvh_file(a.output, io::format_bvh(run->result.skeleton, run->result.motion));
+  const std::string bvh = io::format_bvh(run->result.skeleton, run->result.motion);
+  const core::Status written = a.output == "-" ? io::write_standard_output(bvh) : io::write_bvh_file(a.output, bvh);
   if (!written.ok()) {
     std::cerr << core::format_error(written.error()) << "\n";
     return 1;
@@ -117,20 +121,22 @@ int run_retarget(const RetargetArgs& a) {
   stats["retarget"] = metrics_json(run->metrics);
   stats["invariants"] = invariants_json(run->invariants.summary);
   if (!a.stats.empty()) {
-    const core::Status s = io::write_file_atomic(a.stats, stats.dump(2) + "\n");
+    const std::string text = stats.dump(2) + "\n";
+    const core::Status s = a.stats == "-" ? io::write_standard_output(text) : io::write_file_atomic(a.stats, text);
     if (!s.ok()) {
       std::cerr << core::format_error(s.error()) << "\n";
       return 1;
     }
   }
   if (!a.quiet) {
-    std::cout << fmt::format("{} -> {} ({}, ground match {}, target {})\n", a.input, a.output, a.method,
-                             a.ground_match, a.target);
-    std::cout << fmt::format("  scale {:.4f}, ground delta {:+.4f} m\n", run->result.scale,
-                             run->result.ground_delta_m);
-    std::cout << "  source on its own:\n" << metrics_text(run->source_metrics, "    ");
-    std::cout << "  retargeted against the scaled source:\n" << metrics_text(run->metrics, "    ");
-    std::cout << "  invariants:\n" << invariants_text(run->invariants.summary, "    ");
+    // Standard output carries the BVH or the stats when one of them is "-".
+    std::ostream& out = a.output == "-" || a.stats == "-" ? std::cerr : std::cout;
+    out << fmt::format("{} -> {} ({}, ground match {}, target {})\n", a.input, a.output, a.method,
+                       a.ground_match, a.target);
+    out << fmt::format("  scale {:.4f}, ground delta {:+.4f} m\n", run->result.scale, run->result.ground_delta_m);
+    out << "  source on its own:\n" << metrics_text(run->source_metrics, "    ");
+    out << "  retargeted against the scaled source:\n" << metrics_text(run->metrics, "    ");
+    out << "  invariants:\n" << invariants_text(run->invariants.summary, "    ");
   }
   return 0;
 }
@@ -149,8 +155,12 @@ static const Registrar kRetarget{
       sub.add_option("--ground-match", args->ground_match,
                      "Step f (Eq. 6): robust (match the 5th percentile of the lowest toe height; default) or "
                      "paper (match the minimum over the clip)");
-      sub.add_option("-o,--output", args->output, "Output BVH (metres, Y up)")->required();
-      sub.add_option("--stats", args->stats, "Write source and retarget metrics, invariants, scale as JSON");
+      sub.add_option("-o,--output", args->output,
+                     "Output BVH (metres, Y up); - for standard output (the summary then goes to stderr). A "
+                     "symbolic link is written through; a directory, device or FIFO is refused")
+          ->required();
+      sub.add_option("--stats", args->stats,
+                     "Write source and retarget metrics, invariants, scale as JSON; - for standard output");
       sub.add_option("--skeleton", args->skeleton, "ASF skeleton for an AMC input (default: CMU layout)");
       sub.add_option("--ground-height", args->ground_height_m,
                      "Ground plane height in metres after normalisation (default 0)");
