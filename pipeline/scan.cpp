@@ -15,9 +15,9 @@
 #include "core/ascii.h"
 #include "core/raw_clip.h"
 #include "core/schema.h"
+#include "io/clip_source.h"
 #include "io/file_bytes.h"
 #include "io/hash.h"
-#include "io/read_clip.h"
 #include "pipeline/output_tree.h"
 
 namespace footfall::pipeline {
@@ -50,15 +50,10 @@ ConfigError config_error(const RunConfig& cfg, const std::string& key, std::stri
   return {key, m.line, m.column, std::move(message)};
 }
 
-// The extension as io::is_motion_file reads it: from the last '.' of the file name.
+// A file some ClipSource reads (by extension, ignoring case), of a format the config enables.
 bool format_enabled(const InputsConfig& in, std::string_view rel) {
-  const std::string_view name = rel.substr(rel.find_last_of('/') + 1);
-  const std::size_t dot = name.find_last_of('.');
-  const std::string ext = core::ascii_lowercase(dot == std::string_view::npos ? "" : name.substr(dot));
-  const auto has = [&](core::SourceFormat f) { return std::find(in.formats.begin(), in.formats.end(), f) != in.formats.end(); };
-  if (ext == ".bvh") return has(core::SourceFormat::Bvh);
-  if (ext == ".amc") return has(core::SourceFormat::AsfAmc);
-  return false;
+  const io::ClipSource* source = io::clip_source_for(rel);
+  return source && std::find(in.formats.begin(), in.formats.end(), source->format()) != in.formats.end();
 }
 
 // Another run's output folder: it holds a manifest.json that Footfall wrote.
@@ -258,7 +253,7 @@ ScanResult scan_inputs(const RunConfig& cfg, const std::vector<std::string>& onl
       continue;
     }
     for (const std::string& rel : files) {
-      if (!io::is_motion_file(rel) || !format_enabled(cfg.inputs, rel)) continue;
+      if (!format_enabled(cfg.inputs, rel)) continue;
       const std::string lower = core::ascii_lowercase(rel);
       if (!std::any_of(globs.begin(), globs.end(), [&](const std::string& g) { return glob_match(g, lower); })) continue;
       Candidate c;
@@ -267,7 +262,7 @@ ScanResult scan_inputs(const RunConfig& cfg, const std::vector<std::string>& onl
       c.task.root_index = r;
       c.source_name = prefixes[r].empty() ? rel : prefixes[r] + "/" + rel;
       // Step 1: without the extension (from the last '.' of the file name, as
-      // io::is_motion_file reads it).
+      // io::clip_source_for reads it).
       const std::string stem = c.source_name.substr(0, c.source_name.find_last_of('.'));
       // Step 2, per component.
       std::string id;

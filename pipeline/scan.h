@@ -1,12 +1,14 @@
 // The scan of `footfall run`: which files under the input roots are clips, and their ids.
 //
-// Files. Under each root, every regular file (or symbolic link to one) whose extension is
-// an enabled format (.bvh: bvh, .amc: asf-amc) and whose path relative to the root matches
-// one of inputs.globs. Extensions and globs match ignoring ASCII case: WALK.BVH is a clip.
-// Directory symbolic links are followed, but no directory is entered twice (a directory is
-// its device and inode): a link loop ends there, and a link to a folder already scanned
-// adds nothing. Real folders are scanned before linked ones, so a clip reachable both ways
-// keeps its path without the link. The output folder, and everything under it, is skipped.
+// Files. Under each root, every regular file (or symbolic link to one) that a ClipSource
+// reads (io/clip_source.h, by extension) of a format in inputs.formats, and whose path
+// relative to the root matches one of inputs.globs. Extensions and globs match ignoring
+// ASCII case: WALK.BVH is a clip. Directory symbolic links are followed, but no directory
+// is entered twice (a directory is its device and inode): a link loop ends there, and a
+// link to a folder already scanned adds nothing. Real folders are scanned before linked
+// ones, so a clip reachable both ways keeps its path without the link. The output folder
+// and everything under it are skipped, and so is any folder holding another run's
+// manifest.json (another output folder).
 //
 // Clip ids, unique, stable and safe to use as a folder under OUT:
 //  1. The path relative to the root, '/' separated, without its extension; with several
