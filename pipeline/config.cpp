@@ -9,6 +9,7 @@
 #include <span>
 #include <utility>
 
+#include "core/ascii.h"
 #include "io/file_bytes.h"
 #include "pipeline/config_reader.h"
 
@@ -22,7 +23,7 @@ bool match_segment(std::string_view pat, std::string_view text) {
   // Classic wildcard match with backtracking on the last '*'.
   std::size_t p = 0, t = 0, star = std::string_view::npos, mark = 0;
   while (t < text.size()) {
-    if (p < pat.size() && (pat[p] == '?' || pat[p] == text[t])) {
+    if (p < pat.size() && (pat[p] == '?' || core::ascii_lower(pat[p]) == core::ascii_lower(text[t]))) {
       ++p;
       ++t;
     } else if (p < pat.size() && pat[p] == '*') {

@@ -250,7 +250,8 @@ ClipSettings resolve_clip_settings(const InputsConfig& inputs, std::size_t root_
 
 // Glob match of a '/'-separated relative path: '*' any run of characters within one
 // segment, '?' one character other than '/', "**/" zero or more whole segments, a final
-// "**" everything. Case-sensitive.
+// "**" everything. Letters match ignoring ASCII case (WALK.BVH matches **/*.bvh), for
+// inputs.globs and inputs.files patterns alike.
 bool glob_match(std::string_view pattern, std::string_view path);
 
 // The target's name: its `name`, else derived: the file's stem, the preset name,

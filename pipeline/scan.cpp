@@ -239,9 +239,7 @@ ScanResult scan_inputs(const RunConfig& cfg, const std::vector<std::string>& onl
   }
   if (!result.errors.empty()) return result;
 
-  // Lower-cased once: matching ignores ASCII case.
-  std::vector<std::string> globs;
-  for (const std::string& g : cfg.inputs.globs) globs.push_back(core::ascii_lowercase(g));
+  const std::vector<std::string>& globs = cfg.inputs.globs;  // glob_match ignores ASCII case
   const std::vector<std::string> prefixes = root_prefixes(roots);
 
   std::vector<Candidate> found;
@@ -254,8 +252,7 @@ ScanResult scan_inputs(const RunConfig& cfg, const std::vector<std::string>& onl
     }
     for (const std::string& rel : files) {
       if (!format_enabled(cfg.inputs, rel)) continue;
-      const std::string lower = core::ascii_lowercase(rel);
-      if (!std::any_of(globs.begin(), globs.end(), [&](const std::string& g) { return glob_match(g, lower); })) continue;
+      if (!std::any_of(globs.begin(), globs.end(), [&](const std::string& g) { return glob_match(g, rel); })) continue;
       Candidate c;
       c.task.path = (fs::path(roots[r].path) / rel).lexically_normal().string();
       c.task.rel_path = rel;

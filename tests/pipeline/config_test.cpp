@@ -506,7 +506,7 @@ TEST(GlobMatch, MatchesSegmentsStarsAndDoubleStars) {
   EXPECT_TRUE(glob_match("x/**/z.bvh", "x/z.bvh"));
   EXPECT_TRUE(glob_match("7?_*.bvh", "75_16.bvh"));
   EXPECT_FALSE(glob_match("7?_*.bvh", "175_16.bvh"));
-  EXPECT_FALSE(glob_match("75_*.BVH", "75_16.bvh"));  // case-sensitive
+  EXPECT_TRUE(glob_match("75_*.BVH", "75_16.bvh"));  // ASCII case is ignored
   EXPECT_TRUE(glob_match("a*b*c", "aXbYc"));
   EXPECT_FALSE(glob_match("a*b*c", "aXbY"));
 }
@@ -855,6 +855,25 @@ TEST(CheckPaths, ReportsMissingRootsAndTargetFilesWithTheirLines) {
   RunConfig no_roots;
   ASSERT_TRUE(validate("retarget: {targets: [{preset: uniform-60}]}\n", &no_roots).empty());
   EXPECT_NE(only_error_for(check_paths(no_roots), "inputs.roots"), nullptr);
+}
+
+}  // namespace
+}  // namespace footfall::pipeline
+
+namespace footfall::pipeline {
+namespace {
+
+TEST(GlobMatch, IgnoresAsciiCaseForGlobsAndFileOverridesAlike) {
+  EXPECT_TRUE(glob_match("**/*.bvh", "Walks/WALK.BVH"));
+  EXPECT_TRUE(glob_match("**/75_*.BVH", "cmu/75_16.bvh"));
+  EXPECT_FALSE(glob_match("**/*.bvh", "walk.amc"));
+  RunConfig cfg;
+  const auto errors = validate_config_text(
+      "inputs:\n  roots: [.]\n  files:\n    - {match: \"**/walk*.bvh\", fps: 60}\n"
+      "retarget:\n  targets: [{preset: identity}]\n",
+      "", &cfg);
+  ASSERT_TRUE(errors.empty());
+  EXPECT_EQ(resolve_clip_settings(cfg.inputs, 0, "a/WALK_01.BVH").fps, 60.0);
 }
 
 }  // namespace
