@@ -6,6 +6,8 @@ target_link_libraries(footfall PRIVATE footfall_pipeline footfall_io footfall_co
 target_compile_definitions(footfall PRIVATE FOOTFALL_VERSION="${PROJECT_VERSION}")
 footfall_target_settings(footfall)
 
+add_subdirectory(python)
+
 if(FOOTFALL_BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)
 endif()
