@@ -61,6 +61,21 @@ if(FOOTFALL_BUILD_TESTS)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tools/CMakeLists.txt)
     add_subdirectory(tools)
   endif()
+
+  # The Python package (tools/python), where it is built: pytest on tests/python, against
+  # the package in the build tree.
+  if(TARGET footfall_python)
+    execute_process(COMMAND ${FOOTFALL_PYTHON_EXECUTABLE} -c "import pytest" RESULT_VARIABLE no_pytest
+                    OUTPUT_QUIET ERROR_QUIET)
+    if(no_pytest)
+      message(STATUS "  python tests: skipped (install python3-pytest for ${FOOTFALL_PYTHON_EXECUTABLE})")
+    else()
+      add_test(NAME python.pytest
+               COMMAND ${FOOTFALL_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+      set_tests_properties(python.pytest PROPERTIES LABELS python TIMEOUT 600 ENVIRONMENT
+        "PYTHONPATH=${FOOTFALL_PYTHON_DIR};PYTHONDONTWRITEBYTECODE=1;FOOTFALL_EXE=$<TARGET_FILE:footfall>;FOOTFALL_SOURCE_DIR=${PROJECT_SOURCE_DIR};FOOTFALL_BINARY_DIR=${PROJECT_BINARY_DIR}")
+    endif()
+  endif()
 endif()
 
 if(FOOTFALL_BUILD_FUZZERS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/CMakeLists.txt)
