@@ -9,6 +9,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev
   assimp-utils libassimp-dev openexr openimageio-tools python3-openimageio python3-numpy
+  pybind11-dev python3-dev python3-pytest
 )
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
