@@ -57,6 +57,10 @@ def test_a_segments_dict_is_the_same_body_as_its_spec_string(walk):
         assert d.target == "thigh=0.5,shin=0.341m,uniform=0.6"
     other = footfall.retarget(walk, {"thigh": 0.5, "shin": "0.341m", "uniform": 0.61})
     assert not np.array_equal(other.offsets, spec.offsets)
+    # An empty mapping, as a config's `segments: {}`, is the source's own body.
+    empty = footfall.retarget(walk, {})
+    assert empty.target == "uniform=1"
+    assert np.array_equal(empty.positions, footfall.retarget(walk, "identity").positions)
 
 
 def test_presets_are_their_specs(walk):
@@ -106,7 +110,6 @@ def test_names_come_from_core():
         ({"thigh": 11}, {}, "target['thigh']:"),
         ({"thigh": "0.2x"}, {}, "target['thigh']:"),
         ({"thigh": {"factor": 1, "length_m": 1}}, {}, "target['thigh']: expected a factor"),
-        ({}, {}, "empty segments dict"),
         ("uniform-60", {"method": "ik"}, "method: expected one of copy, root-scale, limb-vector, got 'ik'"),
         ("uniform-60", {"ground_match": "min"}, "ground_match: expected one of paper, robust"),
         ("uniform-60", {"ground_height_m": float("nan")}, ""),

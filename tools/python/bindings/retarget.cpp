@@ -67,8 +67,8 @@ core::SegmentValue segment_value(core::Segment segment, const py::handle& value,
 }
 
 // A config's `segments:` mapping as a dict: {'thigh': 0.5, 'shin': '0.341m', 'uniform': 0.6}.
+// As there, an empty mapping is the source's own body.
 core::BodyProportions proportions_from_dict(const py::dict& segments) {
-  if (segments.empty()) raise_invalid("target: an empty segments dict; give at least one segment");
   core::BodyProportions p;
   for (auto item : segments) {
     core::Segment segment{};
