@@ -1,0 +1,55 @@
+#include "core/clip_stats.h"
+
+#include <utility>
+
+namespace footfall::core {
+
+MetricsSummary summarise_metrics(const ClipMetrics& m) {
+  MetricsSummary s;
+  s.num_frames = m.num_frames;
+  s.frame_time_s = m.frame_time_s;
+  s.scale = m.scale;
+  s.penetration = m.penetration;
+  s.floating = m.floating;
+  s.sliding = m.sliding;
+  s.drift = m.drift;
+  s.distorted = m.distorted;
+  s.penetration_m = m.penetration_m;
+  s.floating_m = m.floating_m;
+  s.sliding_m_s = m.sliding_m_s;
+  s.drift_m = m.drift_m;
+  s.published = m.published;
+  s.root_path_ratio = m.root_path_ratio;
+  s.foot_path_ratio = m.foot_path_ratio;
+  // Default-constructed metrics (no frames) have no contact storage to count.
+  if (m.contacts.num_frames > 0) s.contact_frames = {m.contacts.foot_frames(0), m.contacts.foot_frames(1)};
+  return s;
+}
+
+RetargetStats summarise_retarget(StatsSubject subject, const RetargetOptions& options, const Skeleton& source,
+                                 const LegChains& legs, const RetargetResult& result,
+                                 const ClipMetrics& source_metrics, const ClipMetrics& metrics,
+                                 const InvariantSummary& invariants) {
+  RetargetStats s;
+  s.subject = std::move(subject);
+  s.method = options.method;
+  if (options.method == RetargetMethod::LimbVector) s.ground_match = options.ground_match;
+  s.ground_height_m = options.ground_height_m;
+  s.scale = result.scale;
+  s.ground_delta_m = result.ground_delta_m;
+  s.unreachable_frames = result.unreachable_frames;
+  s.source_leg_m = mean_leg_length(source, legs);
+  s.target_leg_m = mean_leg_length(result.skeleton, legs);
+  s.source = summarise_metrics(source_metrics);
+  s.retarget = summarise_metrics(metrics);
+  s.invariants = invariants;
+  return s;
+}
+
+std::string method_label(const RetargetStats& stats) {
+  std::string label(method_name(stats.method));
+  if (stats.ground_match) label += "-" + std::string(ground_match_name(*stats.ground_match));
+  return label;
+}
+
+}  // namespace footfall::core
