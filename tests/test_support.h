@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include <sys/wait.h>
@@ -75,6 +77,26 @@ inline std::string run_command(const std::string& command, int* exit_code = null
   const int status = ::pclose(pipe);
   if (exit_code) *exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return out;
+}
+
+// The footfall executable ctest names in FOOTFALL_EXE, or "" (tests then GTEST_SKIP).
+inline std::string footfall_exe() {
+  const char* exe = std::getenv("FOOTFALL_EXE");
+  return exe ? exe : "";
+}
+
+#define FOOTFALL_REQUIRE_EXE()                                                   \
+  do {                                                                           \
+    if (::footfall::test::footfall_exe().empty())                                \
+      GTEST_SKIP() << "FOOTFALL_EXE is not set (run via ctest)";                 \
+  } while (0)
+
+// A whole file's bytes ("" when it cannot be read).
+inline std::string read_text(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
 }
 
 }  // namespace footfall::test
