@@ -5,7 +5,7 @@
 
 #include <algorithm>
 #include <atomic>
-#include <charconv>
+#include <cassert>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -27,6 +27,7 @@
 #include <oneapi/tbb/parallel_for.h>
 
 #include "core/ascii.h"
+#include "core/clip_stats.h"
 #include "core/kinematics.h"
 #include "core/metrics.h"
 #include "core/proportions.h"
@@ -39,6 +40,8 @@
 #include "io/file_bytes.h"
 #include "io/hash.h"
 #include "io/read_clip.h"
+#include "io/report/corpus_files.h"
+#include "io/report/stats_json.h"
 #include "pipeline/config_to_core.h"
 #include "pipeline/targets.h"
 #include "pipeline/load_clip.h"
@@ -61,67 +64,7 @@ double seconds_since(Clock::time_point t0) {
 // ---------------------------------------------------------------------------------------
 // The per-clip job: one message flows through every node.
 
-struct OutputFile {
-  std::string path;   // relative to OUT, '/' separated
-  std::string sha256;
-  std::uint64_t bytes = 0;
-};
-
-// One summary.csv row (clip x target x method).
-struct SummaryRow {
-  std::string target, method;
-  int frames = 0;
-  double scale = 1.0, ground_delta_m = 0.0;
-  int unreachable_frames = 0;
-  core::FlagStats penetration, floating, sliding, drift, distorted;
-  double penetration_max_m = 0, floating_max_m = 0, sliding_max_m_s = 0, drift_max_m = 0;
-  double foot_skating_ratio = 0, phys_err_mm = 0;
-};
-
-json flag_json(const core::FlagStats& f) { return {{"frames", f.frames}, {"share", f.share}}; }
-core::FlagStats flag_from(const json& j) { return {j.at("frames").get<int>(), j.at("share").get<double>()}; }
-
-json row_json(const SummaryRow& r) {
-  return {{"target", r.target},
-          {"method", r.method},
-          {"frames", r.frames},
-          {"scale", r.scale},
-          {"ground_delta_m", r.ground_delta_m},
-          {"unreachable_frames", r.unreachable_frames},
-          {"penetration", flag_json(r.penetration)},
-          {"floating", flag_json(r.floating)},
-          {"sliding", flag_json(r.sliding)},
-          {"drift", flag_json(r.drift)},
-          {"distorted", flag_json(r.distorted)},
-          {"penetration_max_m", r.penetration_max_m},
-          {"floating_max_m", r.floating_max_m},
-          {"sliding_max_m_s", r.sliding_max_m_s},
-          {"drift_max_m", r.drift_max_m},
-          {"foot_skating_ratio", r.foot_skating_ratio},
-          {"phys_err_mm", r.phys_err_mm}};
-}
-
-SummaryRow row_from(const json& j) {
-  SummaryRow r;
-  r.target = j.at("target");
-  r.method = j.at("method");
-  r.frames = j.at("frames");
-  r.scale = j.at("scale");
-  r.ground_delta_m = j.at("ground_delta_m");
-  r.unreachable_frames = j.at("unreachable_frames");
-  r.penetration = flag_from(j.at("penetration"));
-  r.floating = flag_from(j.at("floating"));
-  r.sliding = flag_from(j.at("sliding"));
-  r.drift = flag_from(j.at("drift"));
-  r.distorted = flag_from(j.at("distorted"));
-  r.penetration_max_m = j.at("penetration_max_m");
-  r.floating_max_m = j.at("floating_max_m");
-  r.sliding_max_m_s = j.at("sliding_max_m_s");
-  r.drift_max_m = j.at("drift_max_m");
-  r.foot_skating_ratio = j.at("foot_skating_ratio");
-  r.phys_err_mm = j.at("phys_err_mm");
-  return r;
-}
+using OutputFile = io::OutputFile;
 
 enum class ClipStatus { Converted, Failed, Skipped, NotRun };
 
@@ -136,8 +79,8 @@ struct ClipJob {
   core::ClipMetrics source_metrics;
   double ground_height_m = 0.0;
   // results
-  json entry;                        // the clip's manifest entry (clip.json)
-  std::vector<SummaryRow> rows;
+  io::ClipEntry entry;               // the clip's manifest entry (clip.json)
+  std::vector<core::RetargetStats> rows;
   std::int64_t frames = 0;
   StageTimes times;
 };
@@ -180,39 +123,32 @@ core::Result<OutputFile> hash_output(const RunContext& ctx, const std::string& r
   return OutputFile{rel, io::sha256_hex(*bytes), bytes->size()};
 }
 
-json error_json(const core::Error& e) {
-  return {{"code", std::string(core::error_code_name(e.code))},
-          {"file", e.file},
-          {"line", e.line},
-          {"column", e.column},
-          {"message", e.message},
-          {"formatted", core::format_error(e)}};
-}
-
 // ---------------------------------------------------------------------------------------
 // Stages (node bodies)
 
 // Checks OUT/<id>/clip.json of a previous run: same input bytes, same config fingerprint,
 // every output present with its recorded hash.
-std::optional<json> up_to_date_entry(const RunContext& ctx, const ClipTask& task, const std::string& input_sha) {
-  auto text = io::read_file_bytes((ctx.out_dir / task.id / "clip.json").string());
+// A clip.json that does not read (damaged, or another schema_version) is not up to date.
+std::optional<io::ClipEntry> up_to_date_entry(const RunContext& ctx, const ClipTask& task, const std::string& input_sha) {
+  const std::string path = (ctx.out_dir / task.id / "clip.json").string();
+  auto text = io::read_file_bytes(path);
   if (!text.ok()) return std::nullopt;
-  json prev = json::parse(*text, nullptr, false);
-  if (prev.is_discarded() || !prev.is_object()) return std::nullopt;
-  if (prev.value("status", "") != "converted" || prev.value("sha256", "") != input_sha ||
-      prev.value("config_fingerprint", "") != ctx.fingerprint || prev.value("input", "") != task.rel_path) {
+  auto prev = io::parse_clip_entry_json(*text, path);
+  if (!prev.ok() || !prev->facts) return std::nullopt;
+  const io::ClipFacts& facts = *prev->facts;
+  if (prev->status != "converted" || facts.sha256 != input_sha || facts.config_fingerprint != ctx.fingerprint ||
+      prev->input != task.rel_path) {
     return std::nullopt;
   }
-  if (prev.contains("skeleton")) {
-    auto asf = io::read_file_bytes(prev["skeleton"].value("path", ""));
-    if (!asf.ok() || io::sha256_hex(*asf) != prev["skeleton"].value("sha256", "")) return std::nullopt;
+  if (facts.skeleton) {
+    auto asf = io::read_file_bytes(facts.skeleton->path);
+    if (!asf.ok() || io::sha256_hex(*asf) != facts.skeleton->sha256) return std::nullopt;
   }
-  if (!prev.contains("outputs") || !prev.contains("rows")) return std::nullopt;
-  for (const json& o : prev["outputs"]) {
-    auto f = hash_output(ctx, o.value("path", ""));
-    if (!f.ok() || f->sha256 != o.value("sha256", "")) return std::nullopt;
+  for (const io::OutputFile& o : prev->outputs) {
+    auto f = hash_output(ctx, o.path);
+    if (!f.ok() || f->sha256 != o.sha256) return std::nullopt;
   }
-  return prev;
+  return std::move(*prev);
 }
 
 struct ParseStage {
@@ -238,8 +174,8 @@ struct ParseStage {
           job.status = ClipStatus::Skipped;
           job.stage = "record";
           job.entry = std::move(*prev);
-          for (const json& r : job.entry["rows"]) job.rows.push_back(row_from(r));
-          job.frames = job.entry.value("frames", 0);
+          job.rows = std::move(job.entry.rows);
+          job.frames = job.entry.facts->frames;
         }
       }
       job.times.hash_check_s += seconds_since(t0);
@@ -286,7 +222,7 @@ struct ParseStage {
 struct ItemResult {
   std::optional<core::Error> error;
   std::string stage;
-  SummaryRow row;
+  core::RetargetStats row;
   std::vector<OutputFile> outputs;
   StageTimes times;
 };
@@ -297,49 +233,6 @@ std::vector<Eigen::Vector3d> joint_track(const core::GlobalPoses& poses, int joi
   out.reserve(static_cast<size_t>(poses.num_frames));
   for (int f = 0; f < poses.num_frames; ++f) out.push_back(poses.position(f, joint));
   return out;
-}
-
-json quantity_json(const core::QuantityStats& q) {
-  return {{"samples", q.samples}, {"mean", q.mean}, {"p99", q.p99}, {"max", q.max}};
-}
-
-json metrics_json(const core::ClipMetrics& m) {
-  json j = {{"num_frames", m.num_frames},
-            {"frame_time_s", m.frame_time_s},
-            {"scale", m.scale},
-            {"penetration", flag_json(m.penetration)},
-            {"floating", flag_json(m.floating)},
-            {"sliding", flag_json(m.sliding)},
-            {"drift", flag_json(m.drift)},
-            {"distorted", flag_json(m.distorted)},
-            {"penetration_m", quantity_json(m.penetration_m)},
-            {"floating_m", quantity_json(m.floating_m)},
-            {"sliding_m_s", quantity_json(m.sliding_m_s)},
-            {"drift_m", quantity_json(m.drift_m)},
-            {"published",
-             {{"foot_skating_ratio", m.published.foot_skating_ratio},
-              {"penetrate_mm", m.published.penetrate_mm},
-              {"float_mm", m.published.float_mm},
-              {"skate_mm", m.published.skate_mm},
-              {"phys_err_mm", m.published.phys_err_mm}}},
-            {"contact_frames", {{"left", m.contacts.foot_frames(0)}, {"right", m.contacts.foot_frames(1)}}}};
-  j["root_path_ratio"] = m.root_path_ratio ? json(*m.root_path_ratio) : json(nullptr);
-  j["foot_path_ratio"] = m.foot_path_ratio ? json(*m.foot_path_ratio) : json(nullptr);
-  return j;
-}
-
-json invariants_json(const core::InvariantSummary& s) {
-  return {{"frames", s.frames},
-          {"unreachable_frames", s.unreachable_frames},
-          {"unreachable_leg_frames", s.unreachable_leg_frames},
-          {"max_direction_error_deg", s.max_direction_error_deg},
-          {"mean_direction_error_deg", s.mean_direction_error_deg},
-          {"max_length_ratio_error", s.max_length_ratio_error},
-          {"max_foot_orientation_error_deg", s.max_foot_orientation_error_deg},
-          {"mean_foot_orientation_error_deg", s.mean_foot_orientation_error_deg},
-          {"max_direction_error_all_deg", s.max_direction_error_all_deg},
-          {"source_min_toe_height_m", s.source_min_toe_height_m},
-          {"target_min_toe_height_m", s.target_min_toe_height_m}};
 }
 
 struct ConvertStage {
@@ -374,27 +267,25 @@ struct ConvertStage {
     });
 
     const LoadedClip& lc = *job.loaded;
-    json entry;
-    entry["id"] = job.task.id;
-    entry["input"] = job.task.rel_path;
-    entry["root"] = ctx->cfg->inputs.roots[job.task.root_index].path;
-    entry["sha256"] = lc.sha256;
-    entry["bytes"] = lc.bytes;
-    if (!lc.clip.info.skeleton_path.empty()) {
-      entry["skeleton"] = {{"path", lc.clip.info.skeleton_path}, {"sha256", job.skeleton_sha256}};
-    }
-    entry["config_fingerprint"] = ctx->fingerprint;
-    entry["frames"] = lc.clip.motion.num_frames;
-    entry["fps"] = lc.clip.motion.fps();
-    entry["declared_frames"] = lc.declared_frames;
-    entry["converter_frames_trimmed"] = lc.converter.count;
-    entry["frame_rate_source"] = std::string(core::frame_rate_source_name(lc.frame_rate.source));
-    entry["unit_m"] = lc.normalise.unit.unit_m;
-    entry["unit"] = lc.normalise.unit.unit_name;
-    entry["up_axis"] = std::string(core::up_axis_name(lc.normalise.up.axis));
-    entry["floor_height_m"] = lc.floor.height_m;
-    entry["ground_height_m"] = job.ground_height_m;
-    json outputs = json::array(), rows = json::array();
+    io::ClipEntry entry;
+    entry.id = job.task.id;
+    entry.input = job.task.rel_path;
+    entry.root = ctx->cfg->inputs.roots[job.task.root_index].path;
+    io::ClipFacts& facts = entry.facts.emplace();
+    facts.sha256 = lc.sha256;
+    facts.bytes = lc.bytes;
+    if (!lc.clip.info.skeleton_path.empty()) facts.skeleton = io::FileHash{lc.clip.info.skeleton_path, job.skeleton_sha256};
+    facts.config_fingerprint = ctx->fingerprint;
+    facts.frames = lc.clip.motion.num_frames;
+    facts.fps = lc.clip.motion.fps();
+    facts.declared_frames = lc.declared_frames;
+    facts.converter_frames_trimmed = lc.converter.count;
+    facts.frame_rate_source = std::string(core::frame_rate_source_name(lc.frame_rate.source));
+    facts.unit_m = lc.normalise.unit.unit_m;
+    facts.unit = lc.normalise.unit.unit_name;
+    facts.up_axis = std::string(core::up_axis_name(lc.normalise.up.axis));
+    facts.floor_height_m = lc.floor.height_m;
+    facts.ground_height_m = job.ground_height_m;
     for (ItemResult& it : items) {
       job.times.retarget_s += it.times.retarget_s;
       job.times.metrics_s += it.times.metrics_s;
@@ -403,26 +294,25 @@ struct ConvertStage {
       job.times.bvh_s += it.times.bvh_s;
       job.times.stats_s += it.times.stats_s;
       job.times.write_s += it.times.write_s;
-      for (const OutputFile& f : it.outputs) outputs.push_back({{"path", f.path}, {"sha256", f.sha256}, {"bytes", f.bytes}});
+      for (const OutputFile& f : it.outputs) entry.outputs.push_back(f);
       if (it.error) {
         if (!job.error) fail(job, it.stage, *it.error);
         continue;
       }
-      rows.push_back(row_json(it.row));
-      job.rows.push_back(it.row);
+      entry.rows.push_back(it.row);
+      job.rows.push_back(std::move(it.row));
     }
-    entry["outputs"] = outputs;
-    entry["rows"] = rows;
     if (job.status == ClipStatus::Failed) {
       job.entry = std::move(entry);
       return;
     }
-    entry["status"] = "converted";
+    entry.status = "converted";
     // The clip's own manifest entry, last: its presence says every output is complete.
     double write_s = 0.0;
-    auto f = write_output(*ctx, job.task.id + "/clip.json", entry.dump(1) + "\n", &write_s);
+    auto f = write_output(*ctx, job.task.id + "/clip.json", io::format_clip_entry_json(entry), &write_s);
     job.times.write_s += write_s;
     if (!f.ok()) fail(job, "export", f.error());
+    entry.rows.clear();  // job.rows holds them
     job.entry = std::move(entry);
   }
 
@@ -476,24 +366,9 @@ struct ConvertStage {
     const int pelvis = core::pelvis_joint(clip.skeleton, lc.legs);
     out->times.metrics_s += seconds_since(t0);
 
-    SummaryRow& row = out->row;
-    row.target = target.name;
-    row.method = variant.label;
-    row.frames = metrics.num_frames;
-    row.scale = res.scale;
-    row.ground_delta_m = res.ground_delta_m;
-    row.unreachable_frames = res.unreachable_frames;
-    row.penetration = metrics.penetration;
-    row.floating = metrics.floating;
-    row.sliding = metrics.sliding;
-    row.drift = metrics.drift;
-    row.distorted = metrics.distorted;
-    row.penetration_max_m = metrics.penetration_m.max;
-    row.floating_max_m = metrics.floating_m.max;
-    row.sliding_max_m_s = metrics.sliding_m_s.max;
-    row.drift_max_m = metrics.drift_m.max;
-    row.foot_skating_ratio = metrics.published.foot_skating_ratio;
-    row.phys_err_mm = metrics.published.phys_err_mm;
+    out->row = core::summarise_retarget({job.task.id, job.task.rel_path, lc.sha256, target.name, target.spec}, options,
+                                        clip.skeleton, lc.legs, res, job.source_metrics, metrics, invariants.summary);
+    assert(core::method_label(out->row) == variant.label);  // summary.csv names the folder
 
     // Exports.
     out->stage = "export";
@@ -611,20 +486,7 @@ struct ConvertStage {
 
     if (ctx->want_stats) {
       t0 = Clock::now();
-      json stats;
-      stats["clip"] = job.task.id;
-      stats["source"] = job.task.rel_path;
-      stats["source_sha256"] = lc.sha256;
-      stats["target"] = {{"name", target.name}, {"spec", target.spec}};
-      stats["method"] = variant.label;
-      stats["scale"] = res.scale;
-      stats["ground_height_m"] = job.ground_height_m;
-      stats["ground_delta_m"] = res.ground_delta_m;
-      stats["unreachable_frames"] = res.unreachable_frames;
-      stats["retargeted"] = metrics_json(metrics);
-      stats["source_metrics"] = metrics_json(job.source_metrics);
-      stats["invariants"] = invariants_json(invariants.summary);
-      std::string text = stats.dump(1) + "\n";
+      std::string text = io::format_stats_json(out->row);
       out->times.stats_s += seconds_since(t0);
       add(write_output(*ctx, dir + "stats.json", text, &out->times.write_s));
     }
@@ -681,163 +543,30 @@ const char* status_name(ClipStatus s) {
   return "failed";
 }
 
-std::string csv_field(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string o = "\"";
-  for (char c : s) o += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return o + "\"";
-}
-
-std::string g(double v) { return fmt::format("{:.6g}", v); }
-
-constexpr std::string_view kSummaryCsvHeader =
-    "clip,target,method,frames,scale,ground_delta_m,unreachable_frames,penetration_frames,penetration_share,"
-    "floating_frames,floating_share,sliding_frames,sliding_share,drift_frames,drift_share,distorted_frames,"
-    "distorted_share,penetration_max_m,floating_max_m,sliding_max_m_s,drift_max_m,foot_skating_ratio,phys_err_mm\n";
-
-std::string summary_csv(const std::vector<JobPtr>& jobs) {
-  std::string o(kSummaryCsvHeader);
+// What summary.csv and report.md are made of: every job's rows, the failed and not-run
+// clips with what re-runs them, the counts.
+io::CorpusReport corpus_report(const RunRequest& req, const RunContext& ctx, const std::vector<JobPtr>& jobs,
+                               const RunSummary& s) {
+  io::CorpusReport r;
+  r.config_path = req.config.source.path;
+  r.config_fingerprint = ctx.fingerprint;
+  r.targets = ctx.targets.size();
+  r.methods = ctx.variants.size();
+  r.counts = {s.clips, s.converted, s.skipped, s.failed, s.not_run, s.outputs};
   for (const JobPtr& j : jobs) {
-    std::vector<SummaryRow> rows = j->rows;
-    std::sort(rows.begin(), rows.end(), [](const SummaryRow& a, const SummaryRow& b) {
-      return std::tie(a.target, a.method) < std::tie(b.target, b.method);
-    });
-    for (const SummaryRow& r : rows) {
-      o += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", csv_field(j->task.id),
-                       csv_field(r.target), r.method, r.frames, g(r.scale), g(r.ground_delta_m), r.unreachable_frames,
-                       r.penetration.frames, g(r.penetration.share), r.floating.frames, g(r.floating.share),
-                       r.sliding.frames, g(r.sliding.share), r.drift.frames, g(r.drift.share), r.distorted.frames,
-                       g(r.distorted.share), g(r.penetration_max_m), g(r.floating_max_m), g(r.sliding_max_m_s),
-                       g(r.drift_max_m), g(r.foot_skating_ratio), g(r.phys_err_mm));
+    r.rows.insert(r.rows.end(), j->rows.begin(), j->rows.end());
+    if (j->status == ClipStatus::Failed || j->status == ClipStatus::NotRun) {
+      r.failures.push_back({j->task.id, j->task.rel_path, j->task.path, j->stage, j->error});
     }
   }
-  return o;
-}
-
-std::string shell_quote(const std::string& s) {
-  if (!s.empty() && s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-./=+:,") ==
-                        std::string::npos) {
-    return s;
-  }
-  std::string o = "'";
-  for (char c : s) o += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return o + "'";
-}
-
-std::string report_md(const RunRequest& req, const RunContext& ctx, const std::vector<JobPtr>& jobs,
-                      const RunSummary& s) {
-  std::string o = "# Footfall run report\n\n";
-  o += fmt::format("Config: `{}` (fingerprint {}). Targets: {}. Methods: {}.\n\n", req.config.source.path,
-                   ctx.fingerprint, ctx.targets.size(), ctx.variants.size());
-  o += fmt::format("Clips: {} scanned, {} converted, {} up to date, {} failed, {} not run.\n\n", s.clips, s.converted,
-                   s.skipped, s.failed, s.not_run);
-  o += "## Distortion per clip and method (Table 2 style)\n\n";
-  o += "Frames flagged over all targets of the clip (frames x targets), and their share.\n\n";
-  o += "| clip | method | frames x targets | penetration | floating | sliding | drift | distorted |\n";
-  o += "|---|---|---:|---:|---:|---:|---:|---:|\n";
-  for (const JobPtr& j : jobs) {
-    std::map<std::string, std::array<long, 6>> agg;  // method -> frames, pen, flo, sli, dri, dis
-    for (const SummaryRow& r : j->rows) {
-      auto& a = agg[r.method];
-      a[0] += r.frames;
-      a[1] += r.penetration.frames;
-      a[2] += r.floating.frames;
-      a[3] += r.sliding.frames;
-      a[4] += r.drift.frames;
-      a[5] += r.distorted.frames;
-    }
-    for (const auto& [method, counts] : agg) {
-      const auto& a = counts;  // clang 14 cannot capture a structured binding in a lambda
-      auto cell = [&](long n) { return fmt::format("{} ({:.1f} %)", n, a[0] > 0 ? 100.0 * static_cast<double>(n) / static_cast<double>(a[0]) : 0.0); };
-      o += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} |\n", j->task.id, method, a[0], cell(a[1]), cell(a[2]),
-                       cell(a[3]), cell(a[4]), cell(a[5]));
-    }
-  }
-  o += "\n## Failures\n\n";
-  bool any = false;
-  for (const JobPtr& j : jobs) {
-    if (j->status != ClipStatus::Failed && j->status != ClipStatus::NotRun) continue;
-    any = true;
-    o += fmt::format("- **{}** ({}), stage `{}`: ", j->task.id, j->task.rel_path, j->stage);
-    o += j->error ? "`" + core::format_error(*j->error) + "`\n" : std::string("not run (fail-fast)\n");
-    std::string cmd = "footfall run " + shell_quote(req.config_arg.empty() ? req.config.source.path : req.config_arg);
-    for (const std::string& in : req.input_args) cmd += " --input " + shell_quote(in);
-    cmd += " --only " + shell_quote(j->task.path) + " --out " + shell_quote(ctx.out_dir.string());
-    o += "  re-run: `" + cmd + "`\n";
-  }
-  if (!any) o += "None.\n";
-  return o;
+  r.rerun_config = req.config_arg.empty() ? req.config.source.path : req.config_arg;
+  r.rerun_inputs = req.input_args;
+  r.rerun_out = ctx.out_dir.string();
+  return r;
 }
 
 // ---------------------------------------------------------------------------------------
 // --only: the previous run's clips join the corpus files
-
-// The rows of a summary.csv that summary_csv wrote, by clip id; nullopt if it is not one.
-// The numbers round-trip: 6 significant digits read back print as the same text.
-std::optional<std::map<std::string, std::vector<SummaryRow>>> rows_from_summary_csv(std::string_view text) {
-  if (!text.starts_with(kSummaryCsvHeader)) return std::nullopt;
-  std::vector<std::vector<std::string>> records;
-  std::vector<std::string> fields(1);
-  bool quoted = false;
-  for (std::size_t i = kSummaryCsvHeader.size(); i < text.size(); ++i) {
-    const char c = text[i];
-    if (quoted) {
-      if (c != '"') {
-        fields.back() += c;
-      } else if (i + 1 < text.size() && text[i + 1] == '"') {
-        fields.back() += '"';
-        ++i;
-      } else {
-        quoted = false;
-      }
-    } else if (c == '"') {
-      quoted = true;
-    } else if (c == ',') {
-      fields.emplace_back();
-    } else if (c == '\n') {
-      records.push_back(std::move(fields));
-      fields.assign(1, "");
-    } else {
-      fields.back() += c;
-    }
-  }
-  if (quoted || fields.size() != 1 || !fields[0].empty()) return std::nullopt;  // no final newline
-  std::map<std::string, std::vector<SummaryRow>> out;
-  for (const std::vector<std::string>& f : records) {
-    if (f.size() != 23) return std::nullopt;
-    bool ok = true;
-    const auto num = [&](std::size_t k) {
-      double v = 0.0;
-      const auto [end, ec] = std::from_chars(f[k].data(), f[k].data() + f[k].size(), v);
-      ok &= ec == std::errc() && end == f[k].data() + f[k].size();
-      return v;
-    };
-    const auto count = [&](std::size_t k) {
-      int v = 0;
-      const auto [end, ec] = std::from_chars(f[k].data(), f[k].data() + f[k].size(), v);
-      ok &= ec == std::errc() && end == f[k].data() + f[k].size();
-      return v;
-    };
-    SummaryRow r;
-    r.target = f[1];
-    r.method = f[2];
-    r.frames = count(3);
-    r.scale = num(4);
-    r.ground_delta_m = num(5);
-    r.unreachable_frames = count(6);
-    core::FlagStats* flags[] = {&r.penetration, &r.floating, &r.sliding, &r.drift, &r.distorted};
-    for (std::size_t k = 0; k < 5; ++k) *flags[k] = {count(7 + 2 * k), num(8 + 2 * k)};
-    r.penetration_max_m = num(17);
-    r.floating_max_m = num(18);
-    r.sliding_max_m_s = num(19);
-    r.drift_max_m = num(20);
-    r.foot_skating_ratio = num(21);
-    r.phys_err_mm = num(22);
-    if (!ok) return std::nullopt;
-    out[f[0]].push_back(std::move(r));
-  }
-  return out;
-}
 
 std::optional<ClipStatus> status_from(const std::string& name) {
   for (ClipStatus s : {ClipStatus::Converted, ClipStatus::Failed, ClipStatus::Skipped, ClipStatus::NotRun}) {
@@ -846,55 +575,37 @@ std::optional<ClipStatus> status_from(const std::string& name) {
   return std::nullopt;
 }
 
-std::optional<core::Error> error_from(const json& j) {
-  if (!j.is_object() || !j.contains("code") || !j["code"].is_string()) return std::nullopt;
-  core::Error e;
-  bool known = false;
-  for (int c = 0; c <= static_cast<int>(core::ErrorCode::Internal) && !known; ++c) {
-    known = core::error_code_name(static_cast<core::ErrorCode>(c)) == j["code"].get<std::string>();
-    if (known) e.code = static_cast<core::ErrorCode>(c);
-  }
-  if (!known) return std::nullopt;
-  e.file = j.value("file", "");
-  e.line = j.value("line", 0);
-  e.column = j.value("column", 0);
-  e.message = j.value("message", "");
-  return e;
-}
-
 // The clips of the previous manifest (and rows of its summary.csv) that this run did not
 // re-run, as finished jobs, so that the corpus files describe the whole corpus. nullopt
 // when they cannot all be restored: then the corpus files must be left as they are.
-std::optional<std::vector<JobPtr>> carried_jobs(const json& manifest, std::string_view summary_csv_text,
+std::optional<std::vector<JobPtr>> carried_jobs(const io::CorpusManifest& manifest, std::string_view summary_csv_text,
                                                 const std::vector<JobPtr>& rerun) {
-  try {
-    auto rows = rows_from_summary_csv(summary_csv_text);
-    if (!rows || !manifest.contains("clips") || !manifest["clips"].is_array()) return std::nullopt;
-    std::set<std::string> rerun_ids;
-    for (const JobPtr& j : rerun) rerun_ids.insert(j->task.id);
-    std::vector<JobPtr> out;
-    for (const json& e : manifest["clips"]) {
-      auto job = std::make_shared<ClipJob>();
-      job->task.id = e.at("id").get<std::string>();
-      if (rerun_ids.count(job->task.id)) continue;
-      job->task.rel_path = e.at("input").get<std::string>();
-      job->task.path = (fs::path(e.at("root").get<std::string>()) / job->task.rel_path).lexically_normal().string();
-      const auto status = status_from(e.at("status").get<std::string>());
-      if (!status) return std::nullopt;
-      job->status = *status;
-      job->stage = e.value("stage", "record");
-      if (job->status == ClipStatus::Failed) {
-        job->error = error_from(e.value("error", json()));
-        if (!job->error) return std::nullopt;
-      }
-      if (auto it = rows->find(job->task.id); it != rows->end()) job->rows = it->second;
-      job->entry = e;
-      out.push_back(std::move(job));
+  auto rows = io::parse_summary_csv(summary_csv_text);
+  if (!rows) return std::nullopt;
+  std::map<std::string, std::vector<core::RetargetStats>> rows_by_clip;
+  for (core::RetargetStats& r : *rows) rows_by_clip[r.subject.clip].push_back(std::move(r));
+  std::set<std::string> rerun_ids;
+  for (const JobPtr& j : rerun) rerun_ids.insert(j->task.id);
+  std::vector<JobPtr> out;
+  for (const io::ClipEntry& e : manifest.clips) {
+    if (rerun_ids.count(e.id)) continue;
+    auto job = std::make_shared<ClipJob>();
+    job->task.id = e.id;
+    job->task.rel_path = e.input;
+    job->task.path = (fs::path(e.root) / e.input).lexically_normal().string();
+    const auto status = status_from(e.status);
+    if (!status) return std::nullopt;
+    job->status = *status;
+    job->stage = e.error ? e.stage : "record";
+    if (job->status == ClipStatus::Failed) {
+      if (!e.error) return std::nullopt;
+      job->error = e.error;
     }
-    return out;
-  } catch (const json::exception&) {
-    return std::nullopt;
+    if (auto it = rows_by_clip.find(e.id); it != rows_by_clip.end()) job->rows = std::move(it->second);
+    job->entry = e;
+    out.push_back(std::move(job));
   }
+  return out;
 }
 
 void count_status(RunSummary& s, ClipStatus status) {
@@ -954,14 +665,18 @@ RunOutcome run_pipeline(const RunRequest& req) {
     std::vector<ClipTask> tasks = std::move(scanned.tasks);
     // The previous run's corpus files, read before anything is written: stale outputs are
     // what it lists and this run does not; an --only run merges into it.
-    const auto previous_text = io::read_file_bytes((ctx.out_dir / "manifest.json").string());
-    const json previous = previous_text.ok() ? json::parse(*previous_text, nullptr, false) : json();
-    const bool have_previous = previous.is_object() && previous.contains("clips");
-    if (!req.only.empty() && have_previous && previous.value("config_fingerprint", "") != ctx.fingerprint) {
+    const std::string previous_path = (ctx.out_dir / "manifest.json").string();
+    const auto previous_text = io::read_file_bytes(previous_path);
+    // A manifest of another schema_version does not read: an --only run then leaves the
+    // corpus files as they are.
+    const auto previous = previous_text.ok() ? io::parse_manifest_json(*previous_text, previous_path)
+                                             : core::Result<io::CorpusManifest>(previous_text.error());
+    const bool have_previous = previous.ok();
+    if (!req.only.empty() && have_previous && previous->config_fingerprint != ctx.fingerprint) {
       outcome.config_errors.push_back(
           {"--only", 0, 0,
            ctx.out_dir.string() + "/manifest.json was written with another config (fingerprint " +
-               previous.value("config_fingerprint", "?") + ", this run " + ctx.fingerprint +
+               previous->config_fingerprint + ", this run " + ctx.fingerprint +
                "): re-run the whole corpus, or give --out another folder"});
       return outcome;
     }
@@ -1022,14 +737,14 @@ RunOutcome run_pipeline(const RunRequest& req) {
     RunSummary& s = outcome.summary;
     s.out_dir = ctx.out_dir.string();
     s.clips = static_cast<int>(tasks.size());
-    json clips = json::array();
+    std::vector<io::ClipEntry> clips;
     for (const JobPtr& j : results) {
       count_status(s, j->status);
       if (j->status == ClipStatus::Failed) s.failures.push_back({j->task.id, j->task.path, j->stage, *j->error});
       s.outputs += static_cast<int>(j->rows.size());
       if (j->status == ClipStatus::Converted) {
         s.frames += j->frames;
-        for (const SummaryRow& r : j->rows) s.target_frames += r.frames;
+        for (const core::RetargetStats& r : j->rows) s.target_frames += r.retarget.num_frames;
       }
       StageTimes& t = s.times;
       t.parse_s += j->times.parse_s;
@@ -1044,16 +759,16 @@ RunOutcome run_pipeline(const RunRequest& req) {
       t.write_s += j->times.write_s;
       t.hash_check_s += j->times.hash_check_s;
 
-      json e = j->entry.is_object() ? j->entry : json::object();
-      e["id"] = j->task.id;
-      e["input"] = j->task.rel_path;
-      e["root"] = cfg.inputs.roots[j->task.root_index].path;
-      e["status"] = status_name(j->status);
+      io::ClipEntry e = std::move(j->entry);
+      e.id = j->task.id;
+      e.input = j->task.rel_path;
+      e.root = cfg.inputs.roots[j->task.root_index].path;
+      e.status = status_name(j->status);
       if (j->status == ClipStatus::Failed) {
-        e["stage"] = j->stage;
-        e["error"] = error_json(*j->error);
+        e.stage = j->stage;
+        e.error = *j->error;
       }
-      e.erase("rows");  // the statistics are summary.csv's
+      e.rows.clear();  // the statistics are summary.csv's
       clips.push_back(std::move(e));
     }
 
@@ -1063,7 +778,7 @@ RunOutcome run_pipeline(const RunRequest& req) {
     RunSummary corpus_counts = s;
     if (!req.only.empty()) {
       const auto csv = io::read_file_bytes((ctx.out_dir / "summary.csv").string());
-      const auto carried = have_previous && csv.ok() ? carried_jobs(previous, *csv, results) : std::nullopt;
+      const auto carried = have_previous && csv.ok() ? carried_jobs(*previous, *csv, results) : std::nullopt;
       if (!carried) {
         s.corpus_files_written = false;
         s.wall_s = seconds_since(wall0);
@@ -1077,23 +792,19 @@ RunOutcome run_pipeline(const RunRequest& req) {
         corpus.push_back(j);
       }
       std::sort(corpus.begin(), corpus.end(), [](const JobPtr& a, const JobPtr& b) { return a->task.id < b->task.id; });
-      std::sort(clips.begin(), clips.end(), [](const json& a, const json& b) { return a["id"] < b["id"]; });
+      std::sort(clips.begin(), clips.end(), [](const io::ClipEntry& a, const io::ClipEntry& b) { return a.id < b.id; });
     }
 
-    json manifest;
-    manifest["footfall_version"] = ctx.version;
-    manifest["config"] = cfg.source.path;
-    manifest["config_fingerprint"] = ctx.fingerprint;
-    manifest["targets"] = json::array();
-    for (const ResolvedTarget& t : ctx.targets) manifest["targets"].push_back({{"name", t.name}, {"spec", t.spec}});
-    manifest["methods"] = json::array();
-    for (const Variant& v : ctx.variants) manifest["methods"].push_back(v.label);
     const RunSummary& c = corpus_counts;
-    manifest["counts"] = {{"clips", c.clips},     {"converted", c.converted}, {"skipped", c.skipped},
-                          {"failed", c.failed},   {"not_run", c.not_run},     {"outputs", c.outputs}};
-    manifest["clips"] = clips;
-    manifest["timings"] = "run-log.json";
-    std::string manifest_text = manifest.dump(1) + "\n";
+    io::CorpusManifest manifest;
+    manifest.footfall_version = ctx.version;
+    manifest.config = cfg.source.path;
+    manifest.config_fingerprint = ctx.fingerprint;
+    for (const ResolvedTarget& t : ctx.targets) manifest.targets.push_back({t.name, t.spec});
+    for (const Variant& v : ctx.variants) manifest.methods.push_back(v.label);
+    manifest.counts = {c.clips, c.converted, c.skipped, c.failed, c.not_run, c.outputs};
+    manifest.clips = std::move(clips);
+    std::string manifest_text = io::format_manifest_json(manifest);
     // What the previous manifest listed and this one does not: a full run removes it, before
     // writing the new manifest (killed in between, the old one still lists what is left);
     // any other run lists it under "stale", so a later full run can.
@@ -1104,17 +815,14 @@ RunOutcome run_pipeline(const RunRequest& req) {
       s.stale_files_removed = removed.files;
       s.stale_files_kept = removed.kept;
     } else if (before && now) {
-      json stale = json::array();
       for (const ListedFile& f : stale_files(ctx.out_dir, *before, *now))
-        stale.push_back({{"path", f.path}, {"sha256", f.sha256}, {"clip", f.clip_id}});
-      if (!stale.empty()) {
-        manifest["stale"] = std::move(stale);
-        manifest_text = manifest.dump(1) + "\n";
-      }
+        manifest.stale.push_back({f.path, f.sha256, f.clip_id});
+      if (!manifest.stale.empty()) manifest_text = io::format_manifest_json(manifest);
     }
     auto st1 = io::write_file_atomic((ctx.out_dir / "manifest.json").string(), manifest_text);
-    auto st2 = io::write_file_atomic((ctx.out_dir / "summary.csv").string(), summary_csv(corpus));
-    auto st3 = io::write_file_atomic((ctx.out_dir / "report.md").string(), report_md(req, ctx, corpus, c));
+    const io::CorpusReport report = corpus_report(req, ctx, corpus, c);
+    auto st2 = io::write_file_atomic((ctx.out_dir / "summary.csv").string(), io::format_summary_csv(report.rows));
+    auto st3 = io::write_file_atomic((ctx.out_dir / "report.md").string(), io::format_report_md(report));
     s.wall_s = seconds_since(wall0);
 
     json log;

@@ -28,17 +28,8 @@ namespace {
 namespace fs = std::filesystem;
 using json = nlohmann::json;
 
-std::string footfall_exe() {
-  const char* exe = std::getenv("FOOTFALL_EXE");
-  return exe ? exe : "";
-}
-
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using test::footfall_exe;
+using test::read_text;
 
 void write_text(const fs::path& p, const std::string& text) {
   fs::create_directories(p.parent_path());
@@ -88,10 +79,7 @@ int run_footfall(const std::string& args, std::string* output = nullptr) {
   return code;
 }
 
-#define REQUIRE_FOOTFALL_EXE()                                                         \
-  do {                                                                                 \
-    if (footfall_exe().empty()) GTEST_SKIP() << "FOOTFALL_EXE is not set (run via ctest)"; \
-  } while (0)
+#define REQUIRE_FOOTFALL_EXE() FOOTFALL_REQUIRE_EXE()
 
 std::map<std::string, std::string> tree_bytes(const fs::path& root) {
   std::map<std::string, std::string> files;
@@ -278,6 +266,33 @@ TEST(Run, AnIncrementalReRunSkipsUnchangedClipsAndRedoesChangedOnes) {
   EXPECT_EQ(status["good/02_03"], "skipped (up to date)");
   EXPECT_EQ(read_text(out / "summary.csv"), summary1);
   EXPECT_NE(read_text(victim), "{}");
+  fs::remove_all(corpus.parent_path());
+}
+
+// An incremental run reads a clip's statistics back from its clip.json only when that file
+// has this footfall's schema_version; any other (or none, as before versioning) converts
+// the clip again instead of misreading its rows.
+TEST(Run, AnIncrementalReRunConvertsAgainAClipWhoseClipJsonHasAnotherSchemaVersion) {
+  REQUIRE_FOOTFALL_EXE();
+  const fs::path corpus = make_corpus("run-incremental-schema", false);
+  const fs::path cfg = write_config(corpus, "run: {incremental: true}\n");
+  const fs::path out = corpus.parent_path() / "out";
+  std::string output;
+  ASSERT_EQ(run_footfall("'" + cfg.string() + "'", &output), 0) << output;
+  const std::string summary1 = read_text(out / "summary.csv");
+  const fs::path clip_json = out / "good/07_12/clip.json";
+  json entry = json::parse(read_text(clip_json));
+  ASSERT_EQ(entry["schema_version"], 1) << entry.dump(1);
+  entry["schema_version"] = 0;
+  write_text(clip_json, entry.dump(1) + "\n");
+  ASSERT_EQ(run_footfall("'" + cfg.string() + "'", &output), 0) << output;
+  const json manifest = json::parse(read_text(out / "manifest.json"));
+  std::map<std::string, std::string> status;
+  for (const json& c : manifest["clips"]) status[c["id"]] = c["status"];
+  EXPECT_EQ(status["good/07_12"], "converted");
+  EXPECT_EQ(status["good/02_03"], "skipped (up to date)");
+  EXPECT_EQ(json::parse(read_text(clip_json))["schema_version"], 1);
+  EXPECT_EQ(read_text(out / "summary.csv"), summary1);
   fs::remove_all(corpus.parent_path());
 }
 
