@@ -28,7 +28,7 @@ if(EXISTS ${DIR}/-)
 endif()
 # --stats -: the JSON on stdout.
 run(0 --stats - -o ${DIR}/x.bvh -q)
-expect_match("${out}" "^{\n  \"ground_delta_m\"" "stdout of --stats -")
+expect_match("${out}" "^{\n \"clip\": " "stdout of --stats -")
 string(JSON scale GET "${out}" scale)
 if(NOT EXISTS ${DIR}/x.bvh)
   message(FATAL_ERROR "--stats - with -o x.bvh did not write x.bvh")

@@ -1,22 +1,16 @@
-// JSON and text forms of metrics and invariants, shared by `retarget`, `stats` and
-// `results`. Formatting statistics belongs outside core (STYLE.md section 9).
+// Terminal text of the statistics record (core/clip_stats.h), shared by `retarget` and
+// `stats`. Their JSON form is io/report/stats_json.h's.
 #pragma once
 
 #include <string>
 
-#include <nlohmann/json.hpp>
-
-#include "core/metrics.h"
+#include "core/clip_stats.h"
 #include "core/retarget_invariants.h"
 
 namespace footfall::cli {
 
-// Flag counts and shares, quantity statistics, published measures, path ratios.
-nlohmann::json metrics_json(const core::ClipMetrics& m);
-nlohmann::json invariants_json(const core::InvariantSummary& s);
-
 // A few indented lines: frames, each flag's count and share, distorted, published measures.
-std::string metrics_text(const core::ClipMetrics& m, const std::string& indent);
+std::string metrics_text(const core::MetricsSummary& m, const std::string& indent);
 std::string invariants_text(const core::InvariantSummary& s, const std::string& indent);
 
 }  // namespace footfall::cli

@@ -8,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include "core/clip_stats.h"
 #include "io/file_bytes.h"
 #include "pipeline/retarget_clip.h"
 #include "tools/footfall/command.h"
@@ -42,12 +43,12 @@ std::string variant_name(const Variant& v) {
 
 std::string share(const core::FlagStats& f) { return fmt::format("{} ({:.2f} %)", f.frames, 100.0 * f.share); }
 
-std::string flags_row(const core::ClipMetrics& m) {
+std::string flags_row(const core::MetricsSummary& m) {
   return fmt::format("{} | {} | {} | {} | **{}**", m.penetration.frames, m.floating.frames, m.sliding.frames,
                      m.drift.frames, share(m.distorted));
 }
 
-std::string published_row(const core::ClipMetrics& m) {
+std::string published_row(const core::MetricsSummary& m) {
   return fmt::format("{:.3f} | {:.1f} | {:.1f} | {:.2f}", m.published.foot_skating_ratio, m.published.penetrate_mm,
                      m.published.float_mm, m.published.skate_mm);
 }
@@ -55,8 +56,8 @@ std::string published_row(const core::ClipMetrics& m) {
 struct ClipRun {
   std::string id;
   pipeline::LoadedClip source;
-  core::ClipMetrics source_metrics;
-  std::vector<std::pair<Variant, pipeline::RetargetRun>> runs;
+  core::MetricsSummary source_metrics;
+  std::vector<std::pair<Variant, core::RetargetStats>> runs;  // the statistics record of each variant
 };
 
 // The 5th percentile of the source's per-frame lowest toe-tip height (what the robust rule matches).
@@ -101,8 +102,12 @@ int run_results(const ResultsArgs& a) {
         std::cerr << core::format_error(run.error()) << "\n";
         return 1;
       }
-      c.source_metrics = run->source_metrics;
-      c.runs.emplace_back(v, std::move(*run));
+      core::RetargetStats stats =
+          core::summarise_retarget({id, path, c.source.sha256, v.target, v.target}, options, c.source.clip.skeleton,
+                                   c.source.legs, run->result, run->source_metrics, run->metrics,
+                                   run->invariants.summary);
+      c.source_metrics = stats.source;
+      c.runs.emplace_back(v, std::move(stats));
     }
     std::cerr << fmt::format("{}: {} frames, {} variants\n", id, c.source.clip.motion.num_frames, c.runs.size());
     clips.push_back(std::move(c));
@@ -138,7 +143,7 @@ int run_results(const ResultsArgs& a) {
     if (!c) continue;
     md += fmt::format("| {} | {} | {} | {} | {} | {} ", p.motion, p.frames, p.ours, p.spacetime, c->id,
                       c->source.clip.motion.num_frames);
-    for (int k = 0; k < 4; ++k) md += "| " + share(c->runs[static_cast<size_t>(k)].second.metrics.distorted) + " ";
+    for (int k = 0; k < 4; ++k) md += "| " + share(c->runs[static_cast<size_t>(k)].second.retarget.distorted) + " ";
     md += "|\n";
   }
   {
@@ -147,7 +152,7 @@ int run_results(const ResultsArgs& a) {
     double worst_share = -1.0;
     for (const ClipRun& c : clips) {
       if (!is_paper_clip(c.id)) continue;
-      const core::ClipMetrics& m = c.runs[3].second.metrics;  // paper-table1, limb-vector, robust
+      const core::MetricsSummary& m = c.runs[3].second.retarget;  // paper-table1, limb-vector, robust
       ++total;
       met += m.distorted.share <= 0.01 ? 1 : 0;
       if (m.distorted.share > worst_share) {
@@ -161,8 +166,8 @@ int run_results(const ResultsArgs& a) {
     int ordered = 0;
     for (const ClipRun& c : clips) {
       if (!is_paper_clip(c.id)) continue;
-      const int copy = c.runs[0].second.metrics.distorted.frames, root = c.runs[1].second.metrics.distorted.frames,
-                limb = c.runs[3].second.metrics.distorted.frames;
+      const int copy = c.runs[0].second.retarget.distorted.frames, root = c.runs[1].second.retarget.distorted.frames,
+                limb = c.runs[3].second.retarget.distorted.frames;
       ordered += (limb < root && root < copy) ? 1 : 0;
     }
     md += fmt::format("holds on {} of {} clips.\n", ordered, total);
@@ -183,8 +188,8 @@ int run_results(const ResultsArgs& a) {
                         published_row(c.source_metrics));
       for (const auto& [v, run] : c.runs) {
         if (v.target != target) continue;
-        md += fmt::format("| {} | {} | {} | {:.4f} | {} | {} |\n", c.id, n, variant_name(v), run.result.scale,
-                          flags_row(run.metrics), published_row(run.metrics));
+        md += fmt::format("| {} | {} | {} | {:.4f} | {} | {} |\n", c.id, n, variant_name(v), run.scale,
+                          flags_row(run.retarget), published_row(run.retarget));
       }
     }
     md += "\n";
@@ -195,15 +200,15 @@ int run_results(const ResultsArgs& a) {
     std::string lines;
     for (const ClipRun& c : clips) {
       for (size_t k = 2; k + 1 < c.runs.size(); k += 4) {  // (paper, robust) pairs at 2/3 and 6/7
-        const pipeline::RetargetRun& paper = c.runs[k].second;
-        const pipeline::RetargetRun& robust = c.runs[k + 1].second;
-        if (paper.metrics.distorted.frames == robust.metrics.distorted.frames) continue;
+        const core::RetargetStats& paper = c.runs[k].second;
+        const core::RetargetStats& robust = c.runs[k + 1].second;
+        if (paper.retarget.distorted.frames == robust.retarget.distorted.frames) continue;
         lines += fmt::format(
             "{} `{}`: paper {} frames (ground delta {:+.4f} m), robust {} ({:+.4f} m), the source's lowest toe tip "
             "{:.4f} m, its 5th percentile {:.4f} m; ",
-            c.id, c.runs[k].first.target, paper.metrics.distorted.frames, paper.result.ground_delta_m,
-            robust.metrics.distorted.frames, robust.result.ground_delta_m,
-            paper.invariants.summary.source_min_toe_height_m, source_toe_p5(c));
+            c.id, c.runs[k].first.target, paper.retarget.distorted.frames, paper.ground_delta_m,
+            robust.retarget.distorted.frames, robust.ground_delta_m, paper.invariants.source_min_toe_height_m,
+            source_toe_p5(c));
       }
     }
     md += lines.empty() ? "the same distorted counts on every clip.\n\n" : lines + "elsewhere the same counts.\n\n";
@@ -221,11 +226,11 @@ int run_results(const ResultsArgs& a) {
   for (const ClipRun& c : clips) {
     for (const auto& [v, run] : c.runs) {
       if (v.method != core::RetargetMethod::LimbVector) continue;
-      const core::InvariantSummary& s = run.invariants.summary;
+      const core::InvariantSummary& s = run.invariants;
       md += fmt::format("| {} | {} | {} | {} | {:.2e} | {:.2e} | {:.2e} | {:.2e} | {:.4f} | {:.4f} | {:+.4f} |\n",
                         c.id, v.target, core::ground_match_name(v.ground), s.unreachable_frames,
                         s.max_direction_error_deg, s.max_direction_error_all_deg, s.max_length_ratio_error, s.max_foot_orientation_error_deg,
-                        s.source_min_toe_height_m, s.target_min_toe_height_m, run.result.ground_delta_m);
+                        s.source_min_toe_height_m, s.target_min_toe_height_m, run.ground_delta_m);
     }
   }
   md += "\nUnreachable frames: frames where a leg had to be clamped (step d). With `paper-table1` both target legs "

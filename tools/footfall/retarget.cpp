@@ -1,16 +1,18 @@
 // footfall retarget IN --target SPEC|FILE [--method ...] [--ground-match ...] -o OUT.bvh
 // [--stats stats.json]: one clip onto one target body, with its distortion metrics.
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
 #include <string>
 
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
 
 #include "core/ascii.h"
+#include "core/clip_stats.h"
 #include "io/bvh/bvh_writer.h"
 #include "io/file_bytes.h"
+#include "io/report/stats_json.h"
 #include "pipeline/retarget_clip.h"
 #include "tools/footfall/command.h"
 #include "tools/footfall/report.h"
@@ -105,23 +107,13 @@ int run_retarget(const RetargetArgs& a) {
     return 1;
   }
 
-  nlohmann::json stats;
-  stats["input"] = a.input;
-  stats["output"] = a.output;
-  stats["target"] = a.target;
-  stats["method"] = a.method;
-  stats["ground_match"] = a.ground_match;
-  stats["ground_height_m"] = options.ground_height_m;
-  stats["scale"] = run->result.scale;
-  stats["ground_delta_m"] = run->result.ground_delta_m;
-  stats["unreachable_frames"] = run->result.unreachable_frames;
-  stats["source_leg_m"] = core::mean_leg_length(source->clip.skeleton, source->legs);
-  stats["target_leg_m"] = core::mean_leg_length(run->result.skeleton, source->legs);
-  stats["source"] = metrics_json(run->source_metrics);
-  stats["retarget"] = metrics_json(run->metrics);
-  stats["invariants"] = invariants_json(run->invariants.summary);
+  core::StatsSubject subject{std::filesystem::path(a.input).stem().string(), a.input, source->sha256,
+                             is_file ? std::filesystem::path(a.target).stem().string() : a.target, a.target};
+  const core::RetargetStats stats =
+      core::summarise_retarget(std::move(subject), options, source->clip.skeleton, source->legs, run->result,
+                               run->source_metrics, run->metrics, run->invariants.summary);
   if (!a.stats.empty()) {
-    const std::string text = stats.dump(2) + "\n";
+    const std::string text = io::format_stats_json(stats);
     const core::Status s = a.stats == "-" ? io::write_standard_output(text) : io::write_file_atomic(a.stats, text);
     if (!s.ok()) {
       std::cerr << core::format_error(s.error()) << "\n";
@@ -133,10 +125,10 @@ int run_retarget(const RetargetArgs& a) {
     std::ostream& out = a.output == "-" || a.stats == "-" ? std::cerr : std::cout;
     out << fmt::format("{} -> {} ({}, ground match {}, target {})\n", a.input, a.output, a.method,
                        a.ground_match, a.target);
-    out << fmt::format("  scale {:.4f}, ground delta {:+.4f} m\n", run->result.scale, run->result.ground_delta_m);
-    out << "  source on its own:\n" << metrics_text(run->source_metrics, "    ");
-    out << "  retargeted against the scaled source:\n" << metrics_text(run->metrics, "    ");
-    out << "  invariants:\n" << invariants_text(run->invariants.summary, "    ");
+    out << fmt::format("  scale {:.4f}, ground delta {:+.4f} m\n", stats.scale, stats.ground_delta_m);
+    out << "  source on its own:\n" << metrics_text(stats.source, "    ");
+    out << "  retargeted against the scaled source:\n" << metrics_text(stats.retarget, "    ");
+    out << "  invariants:\n" << invariants_text(stats.invariants, "    ");
   }
   return 0;
 }

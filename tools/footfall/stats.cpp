@@ -5,8 +5,9 @@
 #include <string>
 
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
 
+#include "core/clip_stats.h"
+#include "io/report/stats_json.h"
 #include "pipeline/retarget_clip.h"
 #include "tools/footfall/command.h"
 #include "tools/footfall/report.h"
@@ -31,13 +32,14 @@ int run_stats(const StatsArgs& a) {
       std::cerr << core::format_error(clip.error()) << "\n";
       return 1;
     }
-    const core::ClipMetrics m =
-        core::measure_source(clip->poses, clip->clip.motion.frame_time_s, clip->legs, clip->floor.height_m);
+    const core::MetricsSummary m = core::summarise_metrics(
+        core::measure_source(clip->poses, clip->clip.motion.frame_time_s, clip->legs, clip->floor.height_m));
     if (a.json) {
-      nlohmann::json j = metrics_json(m);
-      j["file"] = a.file;
-      j["floor_height_m"] = clip->floor.height_m;
-      std::cout << j.dump(2) << "\n";
+      io::MetricsReport report;
+      report.file = a.file;
+      report.floor_height_m = clip->floor.height_m;
+      report.metrics = m;
+      std::cout << io::format_metrics_report_json(report);
     } else {
       std::cout << fmt::format("{}: the source's own distortion against its floor ({:.4f} m)\n", a.file,
                                clip->floor.height_m);
@@ -65,14 +67,17 @@ int run_stats(const StatsArgs& a) {
     std::cerr << core::format_error(m.error()) << "\n";
     return 1;
   }
+  const core::MetricsSummary summary = core::summarise_metrics(*m);
   if (a.json) {
-    nlohmann::json j = metrics_json(*m);
-    j["file"] = a.file;
-    j["reference"] = a.reference;
-    std::cout << j.dump(2) << "\n";
+    io::MetricsReport report;
+    report.file = a.file;
+    report.reference = a.reference;
+    report.ground_height_m = a.ground_height_m;
+    report.metrics = summary;
+    std::cout << io::format_metrics_report_json(report);
   } else {
     std::cout << fmt::format("{}: distortion against the scaled source {}\n", a.file, a.reference);
-    std::cout << metrics_text(*m, "  ");
+    std::cout << metrics_text(summary, "  ");
   }
   return 0;
 }
