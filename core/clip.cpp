@@ -1,10 +1,29 @@
 #include "core/clip.h"
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 namespace footfall::core {
 namespace {
+
+// A number as a message shows it: the file's text (printable ASCII, at most 24 characters)
+// or, without text, the value.
+std::string shown_number(double value, std::string_view text) {
+  std::string out;
+  if (text.empty()) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.6g", value);
+    out = buf;
+  } else {
+    for (size_t i = 0; i < text.size() && i < 24; ++i) {
+      const auto c = static_cast<unsigned char>(text[i]);
+      out += c >= 0x20 && c < 0x7f ? static_cast<char>(c) : '?';
+    }
+    if (text.size() > 24) out += "...";
+  }
+  return "'" + out + "'";
+}
 
 // Euler angles of one joint from its channel values, in its rotation order, radians.
 Eigen::Vector3d joint_angles(const Joint& joint, const double* values, double to_rad) {
@@ -20,6 +39,28 @@ Eigen::Vector3d joint_angles(const Joint& joint, const double* values, double to
 }
 
 }  // namespace
+
+Error implausible_value(double value, std::string file, int line, int column, std::string_view what,
+                        std::string_view text) {
+  std::string message = std::string(what) + " is " + shown_number(value, text);
+  if (!std::isfinite(value)) {
+    return make_error(ErrorCode::NonFinite, std::move(file), line, column, message + ", not a finite number");
+  }
+  return make_error(ErrorCode::ValueRange, std::move(file), line, column,
+                    message + ", beyond the magnitude 1e6 that any motion file plausibly holds");
+}
+
+std::string channel_label(const std::vector<RawJoint>& joints, int column) {
+  int first = 0;
+  for (const RawJoint& rj : joints) {
+    const int n = static_cast<int>(rj.joint.channels.size());
+    if (column >= first && column < first + n) {
+      return rj.joint.name + " " + std::string(channel_name(rj.joint.channels[static_cast<size_t>(column - first)]));
+    }
+    first += n;
+  }
+  return "column " + std::to_string(column + 1);
+}
 
 TranslationConvention detect_translation_convention(const RawClip& raw) {
   // Look at joints with translation channels and a non-zero OFFSET component on a
@@ -67,9 +108,10 @@ Result<Clip> build_clip(const RawClip& raw, const BuildOptions& options) {
       return make_error(ErrorCode::Hierarchy, file, rj.line, 0,
                         "joint '" + j.name + "' must follow its parent and only the first joint may be a root");
     }
-    if (!j.offset.allFinite()) {
-      return make_error(ErrorCode::NonFinite, file, rj.line, 0,
-                        "joint '" + j.name + "' has a non-finite OFFSET");
+    for (int k = 0; k < 3; ++k) {
+      if (!plausible_value(j.offset[k])) {
+        return implausible_value(j.offset[k], file, rj.line, 0, "an OFFSET component of joint '" + j.name + "'");
+      }
     }
     if (j.end_site && !j.channels.empty()) {
       return make_error(ErrorCode::ChannelCount, file, rj.line, 0, "an end site cannot have channels");
@@ -83,9 +125,11 @@ Result<Clip> build_clip(const RawClip& raw, const BuildOptions& options) {
                           " but the joints declare " + std::to_string(channel_total));
   }
   const double frame_time = options.frame_time_s.value_or(raw.frame_time_s);
-  if (!(frame_time > 0.0) || !std::isfinite(frame_time)) {
-    return make_error(ErrorCode::FrameTime, file, raw.frame_time_line, 0,
-                      "frame time must be a positive number of seconds");
+  if (!plausible_frame_time(frame_time)) {
+    const bool from_file = !options.frame_time_s;
+    return make_error(ErrorCode::FrameTime, file, from_file ? raw.frame_time_line : 0, 0,
+                      std::string(from_file ? "the frame time" : "the frame time given for this file") +
+                          " must be between 1e-06 and 1e+06 seconds (1e6 to 1e-6 frames per second)");
   }
   const std::int64_t frames = raw.num_frames();
   if (channel_total > 0 && static_cast<std::int64_t>(raw.values.size()) != frames * channel_total) {
@@ -101,11 +145,13 @@ Result<Clip> build_clip(const RawClip& raw, const BuildOptions& options) {
     return make_error(ErrorCode::TooLarge, file, raw.motion_line, 0, "too many frames");
   }
   for (size_t k = 0; k < raw.values.size(); ++k) {
-    if (!std::isfinite(raw.values[k])) {
-      const size_t frame = channel_total > 0 ? k / static_cast<size_t>(channel_total) : 0;
-      return make_error(ErrorCode::NonFinite, file,
-                        raw.motion_line > 0 ? raw.motion_line + static_cast<int>(frame) : 0, 0,
-                        "frame " + std::to_string(frame + 1) + " holds a non-finite value");
+    if (!plausible_value(raw.values[k])) {
+      const size_t per_frame = channel_total > 0 ? static_cast<size_t>(channel_total) : raw.values.size();
+      const size_t frame = k / per_frame;
+      const int column = static_cast<int>(k % per_frame);
+      return implausible_value(raw.values[k], file,
+                               raw.motion_line > 0 ? raw.motion_line + static_cast<int>(frame) : 0, 0,
+                               "frame " + std::to_string(frame + 1) + ", " + channel_label(raw.joints, column));
     }
   }
 

@@ -9,6 +9,8 @@ std::string_view error_code_name(ErrorCode code) {
     case ErrorCode::UnexpectedEnd: return "unexpected_end";
     case ErrorCode::BadNumber: return "bad_number";
     case ErrorCode::NonFinite: return "non_finite";
+    case ErrorCode::ValueRange: return "value_range";
+    case ErrorCode::EmptyClip: return "empty_clip";
     case ErrorCode::ChannelCount: return "channel_count";
     case ErrorCode::UnknownChannel: return "unknown_channel";
     case ErrorCode::FrameCount: return "frame_count";

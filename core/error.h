@@ -21,6 +21,8 @@ enum class ErrorCode {
   UnexpectedEnd,      // the file ended inside a construct
   BadNumber,          // a token that should be a number is not one
   NonFinite,          // NaN or infinity in the data
+  ValueRange,         // a finite value no motion file plausibly holds (see core::kMaxAbsValue)
+  EmptyClip,          // a motion file with no frames, or none left after trimming
   ChannelCount,       // CHANNELS count missing, out of range or not matching
   UnknownChannel,     // a channel name that is not one of the six BVH channels
   FrameCount,         // frame count negative, huge, or not matching the data

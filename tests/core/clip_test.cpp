@@ -1,5 +1,8 @@
 #include "core/clip.h"
 
+#include <cmath>
+#include <limits>
+
 #include "core/kinematics.h"
 #include "tests/test_support.h"
 
@@ -64,6 +67,71 @@ TEST(BuildClip, RejectsNonFiniteValuesWithTheirLine) {
   ASSERT_FALSE(clip.ok());
   EXPECT_EQ(clip.error().code, ErrorCode::NonFinite);
   EXPECT_EQ(clip.error().line, 21);
+}
+
+// The gate for RawClips that no reader checked: the same limit and message as the readers.
+TEST(BuildClip, RejectsValuesAndOffsetsBeyondTheLimit) {
+  RawClip raw = two_frame_clip();
+  raw.motion_line = 20;
+  raw.values[10] = -2e6;  // frame 2, Hips Yposition
+  auto clip = build_clip(raw);
+  ASSERT_FALSE(clip.ok());
+  EXPECT_EQ(clip.error().code, ErrorCode::ValueRange);
+  EXPECT_EQ(clip.error().line, 21);
+  EXPECT_NE(clip.error().message.find("frame 2, Hips Yposition is '-2e+06'"), std::string::npos)
+      << format_error(clip.error());
+
+  raw = two_frame_clip();
+  raw.values[10] = kMaxAbsValue;
+  EXPECT_TRUE(build_clip(raw).ok());
+
+  raw = two_frame_clip();
+  raw.joints[2].line = 9;
+  raw.joints[2].joint.offset.z() = 1e300;
+  clip = build_clip(raw);
+  ASSERT_FALSE(clip.ok());
+  EXPECT_EQ(clip.error().code, ErrorCode::ValueRange);
+  EXPECT_EQ(clip.error().line, 9);
+  EXPECT_NE(clip.error().message.find("joint 'Leg_end'"), std::string::npos) << format_error(clip.error());
+}
+
+TEST(BuildClip, ImplausibleValueSaysNonFiniteOrValueRange) {
+  EXPECT_TRUE(plausible_value(0.0));
+  EXPECT_TRUE(plausible_value(-kMaxAbsValue));
+  EXPECT_FALSE(plausible_value(std::nextafter(kMaxAbsValue, 2 * kMaxAbsValue)));
+  EXPECT_FALSE(plausible_value(std::numeric_limits<double>::quiet_NaN()));
+  EXPECT_FALSE(plausible_value(-std::numeric_limits<double>::infinity()));
+  const Error nan = implausible_value(std::numeric_limits<double>::quiet_NaN(), "a.bvh", 3, 4, "frame 1, X", "nan");
+  EXPECT_EQ(nan.code, ErrorCode::NonFinite);
+  EXPECT_EQ(format_error(nan), "a.bvh:3:4: error: frame 1, X is 'nan', not a finite number [non_finite]");
+  const Error big = implausible_value(2e6, "a.bvh", 3, 4, "frame 1, X", "2e6");
+  EXPECT_EQ(big.code, ErrorCode::ValueRange);
+  EXPECT_EQ(format_error(big),
+            "a.bvh:3:4: error: frame 1, X is '2e6', beyond the magnitude 1e6 that any motion file plausibly "
+            "holds [value_range]");
+}
+
+TEST(BuildClip, RejectsAnAbsurdFrameTimeOverride) {
+  RawClip raw = two_frame_clip();
+  raw.frame_time_line = 7;
+  BuildOptions options;
+  options.frame_time_s = 1e-300;  // an fps override of 1e300
+  auto clip = build_clip(raw, options);
+  ASSERT_FALSE(clip.ok());
+  EXPECT_EQ(clip.error().code, ErrorCode::FrameTime);
+  EXPECT_EQ(clip.error().line, 0);  // not the file's frame time
+  options.frame_time_s = 1e-6;
+  EXPECT_TRUE(build_clip(raw, options).ok());
+}
+
+TEST(BuildClip, AcceptsAClipWithoutFramesAsASkeleton) {
+  RawClip raw = two_frame_clip();
+  raw.values.clear();
+  raw.declared_frames = 0;
+  auto clip = build_clip(raw);
+  ASSERT_TRUE(clip.ok()) << format_error(clip.error());
+  EXPECT_EQ(clip->motion.num_frames, 0);
+  EXPECT_EQ(clip->skeleton.num_joints(), 3);
 }
 
 TEST(BuildClip, RejectsNonPositiveFrameTime) {
