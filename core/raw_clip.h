@@ -36,6 +36,8 @@ struct RawClip {
   SourceFormat format = SourceFormat::Bvh;
   std::vector<RawJoint> joints;       // parents first
   std::int64_t declared_frames = 0;   // as the header says (BVH "Frames:", AMC: counted)
+  int frames_line = 0;                // where the frame count is written (BVH: the number after
+  int frames_column = 0;              // "Frames:"; AMC: the first frame number), 0 = unknown
   double frame_time_s = 0.0;          // as the header says (AMC: 0 = not stated)
   int frame_time_line = 0;
   int motion_line = 0;                // line of the first frame's values

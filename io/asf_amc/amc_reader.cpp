@@ -6,6 +6,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "core/clip.h"
 #include "io/asf_amc/text_scan.h"
 #include "io/file_bytes.h"
 
@@ -132,7 +133,11 @@ class AmcParser {
                            "; frame numbers must be consecutive");
         }
         if (frames >= INT_MAX) return error(ErrorCode::TooLarge, ln, first.column, "too many frames");
-        if (frames == 0) raw.motion_line = ln;
+        if (frames == 0) {
+          raw.motion_line = ln;
+          raw.frames_line = ln;
+          raw.frames_column = first.column;
+        }
         frame_number = number;
         frame_line = ln;
         raw.values.resize(raw.values.size() + cpf, 0.0);
@@ -180,13 +185,15 @@ class AmcParser {
                        "bone " + shown(s.name) + " needs " + std::to_string(s.count) + " values, the line has " +
                            std::to_string(v));
         }
-        switch (asf_amc_detail::parse_double(value.text, &row[v])) {
-          case NumberStatus::Ok: break;
-          case NumberStatus::NonFinite:
-            return error(ErrorCode::NonFinite, ln, value.column,
-                         "expected a finite number, found " + shown(value.text));
-          case NumberStatus::Bad:
-            return error(ErrorCode::BadNumber, ln, value.column, "expected a number, found " + shown(value.text));
+        const NumberStatus status = asf_amc_detail::parse_double(value.text, &row[v]);
+        if (status == NumberStatus::Bad) {
+          return error(ErrorCode::BadNumber, ln, value.column, "expected a number, found " + shown(value.text));
+        }
+        if (status == NumberStatus::NonFinite || !core::plausible_value(row[v])) {
+          std::string what = "frame " + std::to_string(frames);
+          if (frame_number != frames) what += " (numbered " + std::to_string(frame_number) + " in the file)";
+          what += ", " + core::channel_label(raw.joints, s.column + v);
+          return core::implausible_value(row[v], path_, ln, value.column, what, value.text);
         }
       }
       if (next_token(line, &pos, &value)) {
@@ -195,7 +202,8 @@ class AmcParser {
       }
     }
     if (frames == 0) {
-      return error(ErrorCode::UnexpectedEnd, reader.line_number(), 0, "the file holds no frames");
+      return error(ErrorCode::EmptyClip, reader.line_number(), reader.line_number() > 0 ? 1 : 0,
+                   "the file holds no frames of motion");
     }
     if (auto e = check_complete(frame_line, frame_number, listed, seen, frames - 1); e) return *e;
     raw.declared_frames = frames;

@@ -12,13 +12,17 @@
 //   * declared_frames: the number of frames found (AMC has no frame count);
 //   * frame_time_s = kAmcDefaultFrameTimeS (1/120 s, the CMU capture rate; AMC files do
 //     not state a rate; subjects captured at 60 fps need BuildOptions::frame_time_s);
-//   * motion_line: the line of the first frame number; stated_unit_m, stated_up from the ASF.
+//   * motion_line, frames_line and frames_column: where the first frame number is;
+//     stated_unit_m, stated_up from the ASF.
 //
 // Errors (path:line:column of the AMC): Syntax (a bone line before the first frame number),
 // AmcBoneCount (a frame misses a bone or lists one twice; reported at the frame-number line
 // or at the duplicate), AmcUnknownBone, ChannelCount (a bone line with the wrong number of
-// values), BadNumber, NonFinite, FrameCount (frame numbers not consecutive), UnexpectedEnd
-// (no frames), TooLarge (frame number beyond int, or more values than memory allows).
+// values), BadNumber, NonFinite (NaN, infinity or a literal beyond double range), ValueRange
+// (a value beyond core::kMaxAbsValue; messages number frames from 1 as they appear, and give
+// the file's own frame number when it differs), FrameCount (frame numbers not consecutive),
+// EmptyClip (no frames), TooLarge (frame number beyond int, or more values than memory
+// allows).
 // SkeletonNotFound from read_amc when the ASF cannot be located. No input crashes, hangs or
 // allocates more than a small multiple of its size plus one frame; no global state.
 #pragma once

@@ -5,6 +5,7 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include "core/clip.h"
 #include "io/asf_amc/text_scan.h"
 #include "io/file_bytes.h"
 
@@ -174,8 +175,22 @@ class AsfParser {
     }
   }
 
-  Eigen::Vector3d vector3(size_t first) {
-    return {number(tokens_[first]), number(tokens_[first + 1]), number(tokens_[first + 2])};
+  // A number that places or shapes the skeleton: finite and within core::kMaxAbsValue.
+  double geometry_number(const Token& t, std::string_view what) {
+    const double v = number(t);
+    if (!core::plausible_value(v)) throw ParseFailure{core::implausible_value(v, path_, line_, t.column, what, t.text)};
+    return v;
+  }
+
+  // The open bone in a message: its name, or where it begins when the name comes later.
+  std::string bone_label() const {
+    if (bone_.has_name) return shown(bone_.bone.name);
+    return "begun on line " + std::to_string(bone_.bone.line);
+  }
+
+  Eigen::Vector3d vector3(size_t first, std::string_view what) {
+    return {geometry_number(tokens_[first], what), geometry_number(tokens_[first + 1], what),
+            geometry_number(tokens_[first + 2], what)};
   }
 
   double to_rad(double angle) const {
@@ -279,10 +294,10 @@ class AsfParser {
       root_axis_order_ = written_order(tokens_[1]);
     } else if (equals_ignore_case(k.text, "position")) {
       expect_values(3);
-      root_position_ = vector3(1);
+      root_position_ = vector3(1, "a component of the :root 'position'");
     } else if (equals_ignore_case(k.text, "orientation")) {
       expect_values(3);
-      root_orientation_ = vector3(1);
+      root_orientation_ = vector3(1, "a component of the :root 'orientation'");
     } else {
       fail(ErrorCode::AsfSyntax, k.column, "unknown :root keyword " + shown(k.text));
     }
@@ -322,16 +337,16 @@ class AsfParser {
       bone_.has_name = true;
     } else if (equals_ignore_case(k.text, "direction")) {
       expect_values(3);
-      b.direction = vector3(1);
+      b.direction = vector3(1, "a component of the 'direction' of bone " + bone_label());
       bone_.has_direction = true;
     } else if (equals_ignore_case(k.text, "length")) {
       expect_values(1);
-      b.length = number(tokens_[1]);
+      b.length = geometry_number(tokens_[1], "the 'length' of bone " + bone_label());
       if (b.length < 0.0) fail(ErrorCode::AsfSyntax, tokens_[1].column, "a bone length cannot be negative");
       bone_.has_length = true;
     } else if (equals_ignore_case(k.text, "axis")) {
       expect_values(4);
-      b.axis_angles = vector3(1);
+      b.axis_angles = vector3(1, "a component of the 'axis' of bone " + bone_label());
       const RotationOrder written = written_order(tokens_[4]);
       b.axis_order = std::string(written.name());
       b.axis_rotation = axis_quaternion(

@@ -34,6 +34,8 @@
 // Errors (Error with path, line, column): AsfSyntax (structure: missing or misplaced
 // keyword, unknown or duplicate bone, bone not attached to the root, bad rotation order,
 // unsupported dof), BadNumber, NonFinite (NaN or infinity; `limits` may say inf),
+// ValueRange (a root position or orientation, bone direction, length or axis beyond
+// core::kMaxAbsValue in magnitude),
 // UnexpectedEnd (file ends inside a begin/end block or a limits list), TooDeep (hierarchy
 // deeper than kMaxAsfDepth), TooLarge (more than kMaxAsfBones bones). No input crashes or
 // allocates out of proportion to its size; the parser keeps no global state.

@@ -1,6 +1,5 @@
 #include "io/bvh/bvh_reader.h"
 
-#include <cmath>
 #include <cstdint>
 #include <new>
 #include <unordered_set>
@@ -8,6 +7,7 @@
 #include <vector>
 
 #include "core/ascii.h"
+#include "core/clip.h"
 #include "io/bvh/bvh_number.h"
 #include "io/file_bytes.h"
 
@@ -191,16 +191,20 @@ class Parser {
     fail_at(ErrorCode::Syntax, t, "expected '{' to open " + std::string(what) + ", found " + quote(t.text));
   }
 
-  double read_number(std::string_view what) {
+  // One OFFSET component of joint; finite and within core::kMaxAbsValue.
+  double read_offset_component(const core::Joint& joint) {
     const Token t = next_token();
-    if (t.text.empty()) fail_at(ErrorCode::UnexpectedEnd, t, "the file ends where " + std::string(what) + " should be");
+    if (t.text.empty()) fail_at(ErrorCode::UnexpectedEnd, t, "the file ends where an OFFSET component should be");
     const char* p = t.text.data();
     const char* stop = p + t.text.size();
     double value = 0.0;
     if (detail::scan_bvh_number(&p, stop, &value) != detail::NumberScan::Ok || p != stop) {
-      fail_at(ErrorCode::BadNumber, t, "expected " + std::string(what) + ", found " + quote(t.text));
+      fail_at(ErrorCode::BadNumber, t, "expected an OFFSET component, found " + quote(t.text));
     }
-    if (!std::isfinite(value)) fail_at(ErrorCode::NonFinite, t, std::string(what) + " is not finite");
+    if (!core::plausible_value(value)) {
+      throw ParseFailure{core::implausible_value(value, path_, t.line, t.column,
+                                                 "an OFFSET component of joint " + quote(joint.name), t.text)};
+    }
     return value;
   }
 
@@ -267,7 +271,7 @@ class Parser {
         if (open.back().has_offset) fail_at(ErrorCode::Syntax, t, "a second OFFSET in one block");
         open.back().has_offset = true;
         core::Joint& j = raw->joints[static_cast<size_t>(open.back().joint)].joint;
-        for (int k = 0; k < 3; ++k) j.offset[k] = read_number("an OFFSET component");
+        for (int k = 0; k < 3; ++k) j.offset[k] = read_offset_component(j);
       } else if (equals_ignore_case(t.text, "CHANNELS")) {
         if (open.empty()) fail_at(ErrorCode::Syntax, t, "CHANNELS outside any joint block");
         OpenBlock& b = open.back();
@@ -378,6 +382,8 @@ class Parser {
     skip_colon();
     read_frame_time(raw);
     raw->declared_frames = frames;
+    raw->frames_line = frames_line_;
+    raw->frames_column = frames_column_;
     raw->motion_line = line_ + 1;
 
     const int channels = raw->channels_per_frame;
@@ -440,8 +446,9 @@ class Parser {
       fail_at(ErrorCode::BadNumber, start, "expected the frame time in seconds, found " +
                                                quote(std::string_view(start, static_cast<size_t>(stop - start))));
     }
-    if (!std::isfinite(value) || value <= 0.0) {
-      fail_at(ErrorCode::FrameTime, start, "the frame time must be a positive number of seconds");
+    if (!core::plausible_frame_time(value)) {
+      fail_at(ErrorCode::FrameTime, start,
+              "the frame time must be between 1e-06 and 1e+06 seconds (1e6 to 1e-6 frames per second)");
     }
     p_ = q;
     raw->frame_time_s = value;
@@ -489,8 +496,11 @@ class Parser {
           fail_at(ErrorCode::BadNumber, number,
                   "expected a number, found " + quote(std::string_view(number, static_cast<size_t>(stop - number))));
         }
-        if (!std::isfinite(v)) {
-          fail_at(ErrorCode::NonFinite, number, "frame " + std::to_string(f + 1) + " holds a non-finite value");
+        if (!core::plausible_value(v)) [[unlikely]] {
+          const std::string_view text(number, static_cast<size_t>(p - number));
+          throw ParseFailure{core::implausible_value(
+              v, path_, line_, column_of(number),
+              "frame " + std::to_string(f + 1) + ", " + core::channel_label(raw->joints, c), text)};
         }
         values.push_back(v);
       }

@@ -11,7 +11,8 @@
 //   newline, "Frames:" / "Frame Time:" with any spacing (or none) around the colon.
 // - Numbers with or without a leading digit (".0083333"), with exponents ("1e-05"),
 //   with a leading '+'. Values are the correctly rounded doubles of their text.
-// - MOTION data one frame per line (blank lines between frames are skipped).
+// - MOTION data one frame per line (blank lines between frames are skipped). "Frames: 0"
+//   is a skeleton-only file (a target body); pipeline::load_clip refuses it as motion.
 //
 // What it fills in core::RawClip: path and skeleton_path (= path), format Bvh, joints
 // parents first in file order, with end sites as joints (end_site = true, no channels,
@@ -20,9 +21,9 @@
 // rotation channels, outermost first = file order; with fewer than three rotation
 // channels the present axes come first in file order, then the missing ones in X, Y, Z
 // order; joints without rotation channels keep the default ZYX) and the line of its
-// ROOT/JOINT/End keyword. declared_frames, frame_time_s, frame_time_line, motion_line
-// (line of the first frame), channels_per_frame and values (frames x channels, as
-// written) are set; angle_unit = Degrees; BVH states no unit or up axis, so stated_unit_m
+// ROOT/JOINT/End keyword. declared_frames (with frames_line and frames_column, the
+// position of the count), frame_time_s, frame_time_line, motion_line (line of the first
+// frame), channels_per_frame and values (frames x channels, as written) are set; angle_unit = Degrees; BVH states no unit or up axis, so stated_unit_m
 // and stated_up stay empty.
 //
 // Bad input never crashes, hangs, recurses or allocates out of proportion to the input:
@@ -30,7 +31,10 @@
 //   Syntax          unexpected token, garbage or binary data, missing OFFSET/CHANNELS
 //   UnexpectedEnd   the text ends inside a construct (e.g. after "OFFSET 1 2")
 //   BadNumber       a number token that is not a number ("1.2.3", "12abc")
-//   NonFinite       NaN or infinity in an OFFSET, the frame time or the motion data
+//   NonFinite       NaN or infinity in an OFFSET or the motion data
+//   ValueRange      an OFFSET component or motion value beyond core::kMaxAbsValue (1e6)
+//                   in magnitude; the message names the frame (1-based, counted in the
+//                   MOTION section) and the joint and channel
 //   ChannelCount    CHANNELS count outside 0..6, fewer/more names than the count, a
 //                   channel listed twice, End Site with CHANNELS, no channels at all,
 //                   or a motion line holding fewer/more values than the channels
@@ -38,7 +42,8 @@
 //   FrameCount      "Frames:" negative, not an integer, over 2^31-1 or larger than the
 //                   remaining bytes could hold (each value needs >= 2 bytes); fewer or
 //                   more frame lines than declared
-//   FrameTime       frame time zero or negative
+//   FrameTime       frame time outside [core::kMinFrameTimeS, core::kMaxFrameTimeS]
+//                   (zero, negative, NaN, infinite, or absurd)
 //   Hierarchy       unbalanced braces, a second ROOT, duplicate joint names, no joints
 //   TooDeep         nesting deeper than kMaxBvhDepth
 //   TooLarge        more than kMaxBvhJoints joints, or text over 2 GiB

@@ -129,12 +129,35 @@ INSTANTIATE_TEST_SUITE_P(
                       BadAmc{"amc_unknown_bone.amc", core::ErrorCode::AmcUnknownBone, 6, 1},
                       BadAmc{"amc_bad_number.amc", core::ErrorCode::BadNumber, 10, 15},
                       BadAmc{"amc_nonfinite.amc", core::ErrorCode::NonFinite, 6, 10},
-                      BadAmc{"amc_no_frames.amc", core::ErrorCode::UnexpectedEnd, 3, 0},
+                      BadAmc{"amc_no_frames.amc", core::ErrorCode::EmptyClip, 3, 1},
+                      BadAmc{"amc_value_range.amc", core::ErrorCode::ValueRange, 6, 10},
                       BadAmc{"amc_frame_gap.amc", core::ErrorCode::FrameCount, 8, 1},
                       BadAmc{"amc_too_large.amc", core::ErrorCode::TooLarge, 4, 1},
                       BadAmc{"amc_value_count.amc", core::ErrorCode::ChannelCount, 7, 8},
                       BadAmc{"amc_bone_before_frame.amc", core::ErrorCode::Syntax, 4, 1}),
     fixture_test_name<BadAmc>);
+
+// A ValueRange error at line:column whose message says `says`.
+void expect_value_range(const core::Result<core::RawClip>& raw, int line, int column, const std::string& says) {
+  ASSERT_FALSE(raw.ok());
+  EXPECT_EQ(raw.error().code, core::ErrorCode::ValueRange);
+  EXPECT_EQ(raw.error().line, line);
+  EXPECT_EQ(raw.error().column, column);
+  EXPECT_NE(raw.error().message.find(says), std::string::npos) << core::format_error(raw.error());
+}
+
+// Messages number frames from 1 as they appear and name the bone and channel; the file's
+// own frame number is added when it differs.
+TEST(AmcReader, RefusesAnAbsurdValueAtTheNumber) {
+  expect_value_range(read_amc(fixture("amc_value_range.amc"), fixture("tiny.asf")), 6, 10,
+                     "frame 1, thigh Yrotation is '1e300'");
+  const std::string cmu_asf = (test::source_dir() / "data" / "cmu-asf-amc" / "02.asf").string();
+  expect_value_range(read_amc(fixture("02_root_1e300.amc"), cmu_asf), 185, 6, "frame 7, root Xposition is '1e300'");
+  const std::string zero_based = "#!OML:ASF tiny.asf\n:DEGREES\n0\nroot 0 10 0 0 0 0\nthigh 1 2 3\nshin 0\n"
+                                 "1\nroot 0 10 0 0 0 0\nthigh 1 2 3\nshin 2e6\n";
+  expect_value_range(parse_amc(zero_based, "zero_based.amc", tiny_skeleton()), 10, 6,
+                     "frame 2 (numbered 1 in the file), shin Xrotation is '2e6'");
+}
 
 TEST(AmcReader, ReportsAMissingBoneInTheLastFrame) {
   const AsfSkeleton skel = tiny_skeleton();

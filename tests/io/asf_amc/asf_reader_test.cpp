@@ -160,11 +160,22 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(BadAsf{"asf_syntax.asf", core::ErrorCode::AsfSyntax, 29},
                       BadAsf{"asf_bad_number.asf", core::ErrorCode::BadNumber, 26},
                       BadAsf{"asf_nonfinite.asf", core::ErrorCode::NonFinite, 27},
+                      BadAsf{"asf_value_range.asf", core::ErrorCode::ValueRange, 27},
                       BadAsf{"asf_unexpected_end.asf", core::ErrorCode::UnexpectedEnd, 32},
                       BadAsf{"asf_unattached.asf", core::ErrorCode::AsfSyntax, 34},
                       BadAsf{"asf_limits_short.asf", core::ErrorCode::AsfSyntax, 31},
                       BadAsf{"asf_translation_dof.asf", core::ErrorCode::AsfSyntax, 29}),
     fixture_test_name<BadAsf>);
+
+TEST(AsfReader, RefusesAnAbsurdLengthAtTheNumber) {
+  auto asf = read_asf(fixture("asf_value_range.asf"));
+  ASSERT_FALSE(asf.ok());
+  EXPECT_EQ(asf.error().code, core::ErrorCode::ValueRange);
+  EXPECT_EQ(asf.error().line, 27);
+  EXPECT_EQ(asf.error().column, 13);  // "     length 2e6"
+  EXPECT_NE(asf.error().message.find("'length' of bone 'thigh' is '2e6'"), std::string::npos)
+      << core::format_error(asf.error());
+}
 
 // A chain of n bones, each the child of the previous one.
 std::string chain_asf(int n) {

@@ -172,6 +172,10 @@ INSTANTIATE_TEST_SUITE_P(
                       BadFixture{"bad_number_motion.bvh", ErrorCode::BadNumber, 25},
                       BadFixture{"non_finite_offset.bvh", ErrorCode::NonFinite, 8},
                       BadFixture{"non_finite_motion.bvh", ErrorCode::NonFinite, 25},
+                      BadFixture{"non_finite_offset_nan.bvh", ErrorCode::NonFinite, 45},
+                      BadFixture{"value_range_root_1e300.bvh", ErrorCode::ValueRange, 194},
+                      BadFixture{"value_range_motion_2e6.bvh", ErrorCode::ValueRange, 190},
+                      BadFixture{"value_range_offset_2e6.bvh", ErrorCode::ValueRange, 16},
                       BadFixture{"channel_count_declared.bvh", ErrorCode::ChannelCount, 9},
                       BadFixture{"channel_count_too_few_names.bvh", ErrorCode::ChannelCount, 10},
                       BadFixture{"channel_count_too_many_names.bvh", ErrorCode::ChannelCount, 9},
@@ -195,6 +199,70 @@ INSTANTIATE_TEST_SUITE_P(
       name = name.substr(0, name.find('.'));
       return name;
     });
+
+// Values no motion file plausibly holds are refused at the number, with the frame as the
+// MOTION section counts it (from 1) and the joint and channel.
+TEST(BvhReader, RefusesAbsurdValuesAtTheNumber) {
+  struct Case {
+    const char* file;
+    int line, column;
+    const char* says;
+  };
+  for (const Case& c : {Case{"value_range_root_1e300.bvh", 194, 1, "frame 7, Hips Xposition is '1e300'"},
+                        Case{"value_range_motion_2e6.bvh", 190, 68, "frame 3, LeftUpLeg Zrotation is '-2e6'"},
+                        Case{"value_range_offset_2e6.bvh", 16, 20, "OFFSET component of joint 'LeftLeg' is '-2e6'"},
+                        Case{"non_finite_offset_nan.bvh", 45, 21, "OFFSET component of joint 'RightLeg' is 'nan'"}}) {
+    const std::string path = std::string("bad/") + c.file;
+    auto raw = parse_bvh(fixture_text(path), path);
+    ASSERT_FALSE(raw.ok()) << c.file;
+    EXPECT_EQ(raw.error().line, c.line) << core::format_error(raw.error());
+    EXPECT_EQ(raw.error().column, c.column) << core::format_error(raw.error());
+    EXPECT_NE(raw.error().message.find(c.says), std::string::npos) << core::format_error(raw.error());
+  }
+}
+
+TEST(BvhReader, AcceptsValuesAtTheLimitAndRefusesTheNextOneUp) {
+  const std::string base = fixture_text("good/three_joints.bvh");
+  const std::string first_frame = "1 10 -2 0 0 0 0 0 0 0 0 0";
+  ASSERT_NE(base.find(first_frame), std::string::npos);
+  for (const char* value : {"1e6", "-1000000", "1000000.0"}) {
+    std::string text = base;
+    text.replace(text.find(first_frame), 1, value);
+    auto raw = parse_bvh(text, "limit.bvh");
+    EXPECT_TRUE(raw.ok()) << value << ": " << core::format_error(raw.error());
+  }
+  for (const char* value : {"1000000.1", "-1.000001e6", "1e308", "1e999"}) {
+    std::string text = base;
+    text.replace(text.find(first_frame), 1, value);
+    auto raw = parse_bvh(text, "limit.bvh");
+    ASSERT_FALSE(raw.ok()) << value;
+    EXPECT_EQ(raw.error().code, std::string(value) == "1e999" ? ErrorCode::NonFinite : ErrorCode::ValueRange)
+        << core::format_error(raw.error());
+    EXPECT_EQ(raw.error().line, 24);
+    EXPECT_EQ(raw.error().column, 1);
+  }
+}
+
+TEST(BvhReader, RefusesAnAbsurdFrameTime) {
+  const std::string base = fixture_text("good/three_joints.bvh");
+  const std::string header = "Frame Time: 0.0333333";
+  ASSERT_NE(base.find(header), std::string::npos);
+  for (const char* value : {"1e-300", "1e-7", "2e6", "inf", "nan"}) {
+    std::string text = base;
+    text.replace(text.find(header), header.size(), std::string("Frame Time: ") + value);
+    auto raw = parse_bvh(text, "time.bvh");
+    ASSERT_FALSE(raw.ok()) << value;
+    EXPECT_EQ(raw.error().code, ErrorCode::FrameTime) << core::format_error(raw.error());
+    EXPECT_EQ(raw.error().line, 23) << value;
+    EXPECT_EQ(raw.error().column, 13) << value;
+  }
+  for (const char* value : {"1e-6", "1e6"}) {
+    std::string text = base;
+    text.replace(text.find(header), header.size(), std::string("Frame Time: ") + value);
+    auto raw = parse_bvh(text, "time.bvh");
+    EXPECT_TRUE(raw.ok()) << value << ": " << core::format_error(raw.error());
+  }
+}
 
 TEST(BvhReader, PrintsErrorsAsPathLineColumn) {
   auto raw = parse_bvh(fixture_text("bad/unknown_channel.bvh"), "clips/u.bvh");
@@ -290,6 +358,17 @@ TEST(BvhReader, ParsesZeroFrames) {
   ASSERT_TRUE(raw.ok()) << core::format_error(raw.error());
   EXPECT_EQ(raw->declared_frames, 0);
   EXPECT_TRUE(raw->values.empty());
+  // Where the count is, for pipeline::load_clip's refusal of a clip without motion.
+  EXPECT_EQ(raw->frames_line, 22);
+  EXPECT_EQ(raw->frames_column, 9);
+}
+
+TEST(BvhReader, RecordsWhereTheFrameCountIs) {
+  auto raw = parse_bvh(fixture_text("bad/empty_zero_frames.bvh"), "empty.bvh");
+  ASSERT_TRUE(raw.ok()) << core::format_error(raw.error());
+  EXPECT_EQ(raw->declared_frames, 0);
+  EXPECT_EQ(raw->frames_line, 186);
+  EXPECT_EQ(raw->frames_column, 9);
 }
 
 // --- the number scanner --------------------------------------------------------------
@@ -378,7 +457,7 @@ TEST(BvhNumber, RoundTripsShortestAndFullPrecisionDoubles) {
 bool is_reader_code(ErrorCode c) {
   switch (c) {
     case ErrorCode::Syntax: case ErrorCode::UnexpectedEnd: case ErrorCode::BadNumber:
-    case ErrorCode::NonFinite: case ErrorCode::ChannelCount: case ErrorCode::UnknownChannel:
+    case ErrorCode::NonFinite: case ErrorCode::ValueRange: case ErrorCode::ChannelCount: case ErrorCode::UnknownChannel:
     case ErrorCode::FrameCount: case ErrorCode::FrameTime: case ErrorCode::Hierarchy:
     case ErrorCode::TooDeep: case ErrorCode::TooLarge:
       return true;
