@@ -1,5 +1,9 @@
 #include "pipeline/load_clip.h"
 
+#include <cmath>
+
+#include <fmt/format.h>
+
 #include "io/file_bytes.h"
 #include "io/hash.h"
 #include "io/read_clip.h"
@@ -12,7 +16,49 @@ core::Error with_file(core::Error e, const std::string& path) {
   return e;
 }
 
+std::string unit_text(const core::UnitGuess& unit) {
+  return fmt::format("{:.6g} m per file unit ({})", unit.unit_m, core::value_source_name(unit.source));
+}
+
 }  // namespace
+
+std::optional<PositionFault> find_implausible_position(const core::GlobalPoses& poses, double limit_m) {
+  for (int f = 0; f < poses.num_frames; ++f) {
+    for (int j = 0; j < poses.num_joints; ++j) {
+      const Eigen::Vector3d& p = poses.position(f, j);
+      // Written so that NaN fails too.
+      if (!(std::abs(p.x()) <= limit_m && std::abs(p.y()) <= limit_m && std::abs(p.z()) <= limit_m)) {
+        return PositionFault{f, j, p};
+      }
+    }
+  }
+  return std::nullopt;
+}
+
+std::string frame_label(const LoadedClip& clip, int frame, bool resampled) {
+  return resampled ? fmt::format("resampled frame {}", frame + 1)
+                   : fmt::format("frame {}", frame + 1 + clip.clip.info.trimmed_leading_frames);
+}
+
+core::Status check_positions(const LoadedClip& lc, const std::string& path, bool resampled) {
+  if (const auto fault = find_implausible_position(lc.poses)) {
+    const Eigen::Vector3d& p = fault->position;
+    return core::make_error(core::ErrorCode::ValueRange, path, 0, 0,
+                            fmt::format("{}: joint '{}' is at ({:.6g}, {:.6g}, {:.6g}) m with {}, beyond the "
+                                        "1e6 m any capture plausibly spans: check the unit",
+                                        frame_label(lc, fault->frame, resampled),
+                                        lc.clip.skeleton.joints[static_cast<size_t>(fault->joint)].name, p.x(),
+                                        p.y(), p.z(), unit_text(lc.normalise.unit)));
+  }
+  const double leg_m = core::mean_leg_length(lc.clip.skeleton, lc.legs);
+  if (!(leg_m >= 1.0 / core::kMaxAbsValue)) {
+    return core::make_error(core::ErrorCode::ValueRange, path, 0, 0,
+                            fmt::format("the legs measure {:.6g} m (hip to ankle) with {}, shorter than the "
+                                        "1e-6 m any body plausibly has: check the unit and the leg OFFSETs",
+                                        leg_m, unit_text(lc.normalise.unit)));
+  }
+  return core::Ok{};
+}
 
 core::Result<LoadedClip> load_clip(const std::string& path, const LoadOptions& options) {
   auto bytes = io::read_file_bytes(path);
@@ -39,13 +85,24 @@ core::Result<LoadedClip> load_clip(const std::string& path, const LoadOptions& o
   auto clip = core::build_clip(*raw, build);
   if (!clip.ok()) return with_file(clip.error(), path);
   out.clip = std::move(*clip);
+  const int frames = out.clip.motion.num_frames;
+  if (frames == 0 && !options.skeleton_only) {
+    return core::make_error(core::ErrorCode::EmptyClip, path, raw->frames_line, raw->frames_column,
+                            "the file holds no frames of motion");
+  }
 
   auto legs = core::find_leg_chains(out.clip.skeleton, options.joint_map);
   if (!legs.ok()) return with_file(legs.error(), path);
   out.legs = *legs;
 
   if (options.trim_frames) {
-    out.converter.count = std::max(0, std::min(*options.trim_frames, out.clip.motion.num_frames - 1));
+    if (*options.trim_frames >= frames && frames > 0 && !options.skeleton_only) {
+      return core::make_error(core::ErrorCode::EmptyClip, path, raw->frames_line, raw->frames_column,
+                              fmt::format("trimming {} converter frame(s), as configured, leaves none of the "
+                                          "file's {} frame(s)",
+                                          *options.trim_frames, frames));
+    }
+    out.converter.count = std::max(0, std::min(*options.trim_frames, frames - 1));
     out.trim_from_options = true;
   } else {
     out.converter = core::detect_converter_frames(out.clip);
@@ -57,6 +114,7 @@ core::Result<LoadedClip> load_clip(const std::string& path, const LoadOptions& o
   out.normalise = *report;
 
   core::forward_kinematics(out.clip.skeleton, out.clip.motion, &out.poses);
+  if (auto in_range = check_positions(out, path); !in_range.ok()) return in_range.error();
   out.floor = core::estimate_floor(out.clip.skeleton, out.poses, out.legs);
   return out;
 }

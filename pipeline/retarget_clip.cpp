@@ -34,7 +34,9 @@ bool looks_like_file(const std::string& target) {
 core::Result<TargetSkeleton> read_target_skeleton(const std::string& path, const LoadOptions& options) {
   TargetSkeleton out;
   if (!ends_with(core::ascii_lowercase(path), ".asf")) {
-    auto loaded = load_clip(path, options);
+    LoadOptions skeleton_options = options;
+    skeleton_options.skeleton_only = true;  // a skeleton file needs no frames
+    auto loaded = load_clip(path, skeleton_options);
     if (!loaded.ok()) return loaded.error();
     out.skeleton = loaded->clip.skeleton;
     out.legs = loaded->legs;

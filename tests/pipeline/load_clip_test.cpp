@@ -4,10 +4,12 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <vector>
 
 #include "io/read_clip.h"
+#include "pipeline/retarget_clip.h"
 #include "tests/test_support.h"
 
 namespace footfall::pipeline {
@@ -112,6 +114,89 @@ TEST(LoadClip, ReportsAReaderErrorWithItsLocation) {
   EXPECT_EQ(c.error().file, path);
   EXPECT_EQ(c.error().line, 5);
   std::filesystem::remove_all(dir);
+}
+
+std::string bad_bvh(const std::string& name) {
+  return (test::source_dir() / "tests/data/bvh/bad" / name).string();
+}
+
+TEST(LoadClip, RefusesAFileWithoutFramesAtItsFrameCount) {
+  const std::string path = bad_bvh("empty_zero_frames.bvh");
+  auto c = load_clip(path);
+  ASSERT_FALSE(c.ok());
+  EXPECT_EQ(c.error().code, core::ErrorCode::EmptyClip);
+  EXPECT_EQ(c.error().file, path);
+  EXPECT_EQ(c.error().line, 186);  // "Frames: 0": the 0
+  EXPECT_EQ(c.error().column, 9);
+  // As a target skeleton only its skeleton counts.
+  LoadOptions skeleton;
+  skeleton.skeleton_only = true;
+  auto s = load_clip(path, skeleton);
+  ASSERT_TRUE(s.ok()) << core::format_error(s.error());
+  EXPECT_EQ(s->clip.skeleton.num_joints(), 38);
+  auto target = read_target_skeleton(path);
+  EXPECT_TRUE(target.ok()) << core::format_error(target.error());
+}
+
+TEST(LoadClip, RefusesATrimThatLeavesNoFrames) {
+  const std::string path = (test::source_dir() / "data/cmu-bvh/07_12.bvh").string();
+  LoadOptions options;
+  options.trim_frames = 264;  // every frame of the file
+  auto c = load_clip(path, options);
+  ASSERT_FALSE(c.ok());
+  EXPECT_EQ(c.error().code, core::ErrorCode::EmptyClip);
+  EXPECT_EQ(c.error().file, path);
+  EXPECT_GT(c.error().line, 0);
+  EXPECT_EQ(c.error().column, 9);
+  EXPECT_NE(c.error().message.find("trimming 264"), std::string::npos) << core::format_error(c.error());
+  options.trim_frames = 263;
+  auto one = load_clip(path, options);
+  ASSERT_TRUE(one.ok()) << core::format_error(one.error());
+  EXPECT_EQ(one->clip.motion.num_frames, 1);
+}
+
+// The file's numbers are within the limit in file units; a unit can still scale them
+// beyond it (or shrink the body to nothing), which would give infinite statistics.
+TEST(LoadClip, RefusesAUnitThatMakesTheClipAbsurd) {
+  const std::string path = (test::source_dir() / "data/cmu-bvh/16_05.bvh").string();
+  LoadOptions options;
+  options.normalise.unit_m = 1e300;
+  auto huge = load_clip(path, options);
+  ASSERT_FALSE(huge.ok());
+  EXPECT_EQ(huge.error().code, core::ErrorCode::ValueRange);
+  EXPECT_EQ(huge.error().file, path);
+  EXPECT_NE(huge.error().message.find("frame 2: joint 'Hips'"), std::string::npos)  // frame 1 is trimmed
+      << core::format_error(huge.error());
+  EXPECT_NE(huge.error().message.find("1e+300 m per file unit (option)"), std::string::npos)
+      << core::format_error(huge.error());
+
+  options.normalise.unit_m = 1e-300;
+  auto tiny = load_clip(path, options);
+  ASSERT_FALSE(tiny.ok());
+  EXPECT_EQ(tiny.error().code, core::ErrorCode::ValueRange);
+  EXPECT_EQ(tiny.error().file, path);
+  EXPECT_NE(tiny.error().message.find("the legs measure"), std::string::npos) << core::format_error(tiny.error());
+
+  options.normalise.unit_m = 1000.0;  // a giant, but a finite one
+  auto big = load_clip(path, options);
+  EXPECT_TRUE(big.ok()) << core::format_error(big.error());
+}
+
+TEST(LoadClip, NamesFramesAsTheFileNumbersThem) {
+  const std::string path = (test::source_dir() / "data/cmu-bvh/07_12.bvh").string();
+  auto c = load_clip(path);
+  ASSERT_TRUE(c.ok());
+  ASSERT_EQ(c->converter.count, 2);
+  EXPECT_EQ(frame_label(*c, 0, false), "frame 3");
+  EXPECT_EQ(frame_label(*c, 0, true), "resampled frame 1");
+  EXPECT_TRUE(check_positions(*c, path).ok());
+  c->poses.positions[c->poses.index(4, 1)].y() = std::numeric_limits<double>::infinity();
+  const core::Status st = check_positions(*c, path, /*resampled=*/true);
+  ASSERT_FALSE(st.ok());
+  EXPECT_EQ(st.error().code, core::ErrorCode::ValueRange);
+  EXPECT_EQ(st.error().file, path);
+  EXPECT_EQ(st.error().message.rfind("resampled frame 5: joint '" + c->clip.skeleton.joints[1].name + "'", 0), 0u)
+      << st.error().message;
 }
 
 }  // namespace
