@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -204,6 +205,7 @@ struct ParseStage {
       if (!m.ok()) return fail(job, "resample", m.error());
       lc.clip.motion = std::move(*m);
       core::forward_kinematics(lc.clip.skeleton, lc.clip.motion, &lc.poses);
+      if (auto st = check_positions(lc, job.task.path, /*resampled=*/true); !st.ok()) return fail(job, "resample", st.error());
       lc.floor = core::estimate_floor(lc.clip.skeleton, lc.poses, lc.legs);
       job.times.resample_s += seconds_since(t0);
     }
@@ -224,7 +226,14 @@ struct ItemResult {
   std::string stage;
   core::RetargetStats row;
   std::vector<OutputFile> outputs;
+  std::vector<std::string> written;  // paths (relative to OUT) this run wrote for the item
   StageTimes times;
+};
+
+// An item's output, computed and checked in memory before any file of the item is written.
+struct PendingOutput {
+  std::string rel;
+  std::string bytes;
 };
 
 std::vector<Eigen::Vector3d> joint_track(const core::GlobalPoses& poses, int joint) {
@@ -248,6 +257,22 @@ struct ConvertStage {
     }
     job->loaded.reset();  // the clip's memory goes back before record
     return job;
+  }
+
+  // A failed clip leaves no artefacts: what its targets wrote in this run before the
+  // failure goes again, with the folders that leaves empty (up to OUT). What an earlier run
+  // wrote for it is the stale-output housekeeping's (output_tree.h), which removes only
+  // files that still hold the bytes Footfall recorded.
+  void remove_written(const std::vector<ItemResult>& items) const {
+    std::error_code ec;
+    for (const ItemResult& it : items) {
+      for (const std::string& rel : it.written) {
+        fs::remove(ctx->out_dir / rel, ec);
+        for (fs::path dir = fs::path(rel).parent_path(); !dir.empty(); dir = dir.parent_path()) {
+          if (!fs::remove(ctx->out_dir / dir, ec)) break;  // not empty
+        }
+      }
+    }
   }
 
   void run(ClipJob& job) const {
@@ -303,6 +328,8 @@ struct ConvertStage {
       job.rows.push_back(std::move(it.row));
     }
     if (job.status == ClipStatus::Failed) {
+      remove_written(items);
+      entry.outputs.clear();
       job.entry = std::move(entry);
       return;
     }
@@ -311,7 +338,11 @@ struct ConvertStage {
     double write_s = 0.0;
     auto f = write_output(*ctx, job.task.id + "/clip.json", io::format_clip_entry_json(entry), &write_s);
     job.times.write_s += write_s;
-    if (!f.ok()) fail(job, "export", f.error());
+    if (!f.ok()) {
+      fail(job, "export", f.error());
+      remove_written(items);
+      entry.outputs.clear();
+    }
     entry.rows.clear();  // job.rows holds them
     job.entry = std::move(entry);
   }
@@ -370,17 +401,24 @@ struct ConvertStage {
                                         clip.skeleton, lc.legs, res, job.source_metrics, metrics, invariants.summary);
     assert(core::method_label(out->row) == variant.label);  // summary.csv names the folder
 
-    // Exports.
+    // The retargeted motion must be finite, as the source is: a fault here is a bug, named
+    // with the clip's file and frame, and stops the item before anything is written.
+    if (const auto fault = find_implausible_position(poses, std::numeric_limits<double>::infinity())) {
+      out->error = core::make_error(
+          core::ErrorCode::Internal, job.task.path, 0, 0,
+          fmt::format("target '{}', {}: {}: retargeted joint '{}' is at ({:.6g}, {:.6g}, {:.6g}) m", target.name,
+                      variant.label, frame_label(lc, fault->frame, cfg.normalise.resample_fps.has_value()),
+                      res.skeleton.joints[static_cast<size_t>(fault->joint)].name, fault->position.x(),
+                      fault->position.y(), fault->position.z()));
+      return;
+    }
+
+    // Exports: every output is computed and checked in memory first; files are written only
+    // when all of them are ready (the trajectory image last: it is drawn as it is written).
     out->stage = "export";
     const std::string dir = job.task.id + "/" + target.name + "/" + variant.label + "/";
     const int frames = metrics.num_frames;
-    auto add = [&](core::Result<OutputFile> f) {
-      if (!f.ok()) {
-        if (!out->error) out->error = f.error();
-        return;
-      }
-      out->outputs.push_back(std::move(*f));
-    };
+    std::vector<PendingOutput> pending;
 
     if (ctx->want_tensor) {
       t0 = Clock::now();
@@ -426,12 +464,16 @@ struct ConvertStage {
       auto bytes = io::encode_motion_tensor(in, exr);
       out->times.encode_s += seconds_since(t0);
       if (!bytes.ok()) {
-        add(bytes.error());
-      } else {
-        add(write_output(*ctx, dir + "motion.exr", *bytes, &out->times.write_s));
+        core::Error e = bytes.error();
+        e.file = job.task.path;  // the encoder names no file
+        e.message = "target '" + target.name + "', " + variant.label + ": motion tensor: " + e.message;
+        out->error = std::move(e);
+        return;
       }
+      pending.push_back({dir + "motion.exr", std::move(*bytes)});
     }
 
+    std::optional<io::TrajectoryInput> trajectory;
     if (ctx->want_trajectory) {
       t0 = Clock::now();
       // The source scaled the way the method scales the root: about (x_a, ground, z_a).
@@ -461,34 +503,58 @@ struct ConvertStage {
       in.distorted.resize(static_cast<size_t>(frames));
       for (int f = 0; f < frames; ++f) in.distorted[static_cast<size_t>(f)] = metrics.flags[static_cast<size_t>(f)].distorted();
       in.title = job.task.id + " / " + target.name + " / " + variant.label;
-      io::TrajectoryImageOptions opt;
-      opt.compression = cfg.outputs.exr_compression;
-      const std::string rel = dir + "trajectory.exr";
-      std::error_code ec;
-      fs::create_directories((ctx->out_dir / rel).parent_path(), ec);
-      auto st = io::write_trajectory_image((ctx->out_dir / rel).string(), in, opt);
+      trajectory = std::move(in);
       out->times.trajectory_s += seconds_since(t0);
-      if (!st.ok()) {
-        add(st.error());
-      } else {
-        t0 = Clock::now();
-        add(hash_output(*ctx, rel));
-        out->times.write_s += seconds_since(t0);
-      }
     }
 
     if (ctx->want_bvh) {
       t0 = Clock::now();
       std::string text = io::format_bvh(res.skeleton, res.motion);
       out->times.bvh_s += seconds_since(t0);
-      add(write_output(*ctx, dir + "retargeted.bvh", text, &out->times.write_s));
+      pending.push_back({dir + "retargeted.bvh", std::move(text)});
     }
 
     if (ctx->want_stats) {
       t0 = Clock::now();
       std::string text = io::format_stats_json(out->row);
       out->times.stats_s += seconds_since(t0);
-      add(write_output(*ctx, dir + "stats.json", text, &out->times.write_s));
+      pending.push_back({dir + "stats.json", std::move(text)});
+    }
+
+    // Write. A failure here fails the clip, and run() removes what was written.
+    for (PendingOutput& p : pending) {
+      auto f = write_output(*ctx, p.rel, p.bytes, &out->times.write_s);
+      if (!f.ok()) {
+        out->error = f.error();
+        return;
+      }
+      out->written.push_back(p.rel);
+      out->outputs.push_back(std::move(*f));
+      std::string().swap(p.bytes);
+    }
+    if (trajectory) {
+      t0 = Clock::now();
+      io::TrajectoryImageOptions opt;
+      opt.compression = cfg.outputs.exr_compression;
+      const std::string rel = dir + "trajectory.exr";
+      std::error_code ec;
+      fs::create_directories((ctx->out_dir / rel).parent_path(), ec);
+      auto st = io::write_trajectory_image((ctx->out_dir / rel).string(), *trajectory, opt);
+      out->times.trajectory_s += seconds_since(t0);
+      if (!st.ok()) {
+        out->error = st.error();
+        return;
+      }
+      out->written.push_back(rel);
+      t0 = Clock::now();
+      auto f = hash_output(*ctx, rel);
+      out->times.write_s += seconds_since(t0);
+      if (!f.ok()) {
+        out->error = f.error();
+        return;
+      }
+      // Listed in the usual order: tensor, trajectory, BVH, stats.
+      out->outputs.insert(out->outputs.begin() + (ctx->want_tensor ? 1 : 0), std::move(*f));
     }
     if (!out->error) out->stage = "record";
   }

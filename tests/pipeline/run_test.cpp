@@ -12,6 +12,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -293,6 +294,123 @@ TEST(Run, AnIncrementalReRunConvertsAgainAClipWhoseClipJsonHasAnotherSchemaVersi
   EXPECT_EQ(status["good/02_03"], "skipped (up to date)");
   EXPECT_EQ(json::parse(read_text(clip_json))["schema_version"], 1);
   EXPECT_EQ(read_text(out / "summary.csv"), summary1);
+  fs::remove_all(corpus.parent_path());
+}
+
+// The manifest's clip entries by id.
+std::map<std::string, json> clips_by_id(const fs::path& out) {
+  const json manifest = json::parse(read_text(out / "manifest.json"));
+  std::map<std::string, json> by_id;
+  for (const json& c : manifest["clips"]) by_id[c["id"].get<std::string>()] = c;
+  return by_id;
+}
+
+// Every file under root that is an artefact of a clip (not a folder, not a blocker).
+std::vector<std::string> artefacts_under(const fs::path& root) {
+  std::vector<std::string> out;
+  std::error_code ec;
+  if (!fs::exists(root, ec)) return out;
+  for (const auto& e : fs::recursive_directory_iterator(root)) {
+    const std::string name = e.path().filename().string();
+    if (e.is_regular_file() && name != "blocker") out.push_back(e.path().lexically_relative(root).generic_string());
+  }
+  return out;
+}
+
+// Files with values no motion file plausibly holds, or no frames: each fails at the
+// number, path:line:col with the frame as the file counts it, before anything is written
+// for it; the good clip beside them converts.
+TEST(Run, AbsurdValuesAndEmptyClipsFailAtTheNumberAndLeaveNoArtefacts) {
+  REQUIRE_FOOTFALL_EXE();
+  const fs::path corpus = make_corpus("run-absurd", false);
+  const fs::path fixtures = test::source_dir() / "tests" / "data";
+  fs::create_directories(corpus / "bad");
+  for (const char* f : {"value_range_root_1e300.bvh", "value_range_offset_2e6.bvh", "value_range_motion_2e6.bvh",
+                        "non_finite_offset_nan.bvh", "empty_zero_frames.bvh"}) {
+    fs::copy_file(fixtures / "bvh" / "bad" / f, corpus / "bad" / f);
+  }
+  fs::copy_file(test::source_dir() / "data" / "cmu-asf-amc" / "02.asf", corpus / "bad" / "02.asf");
+  fs::copy_file(fixtures / "asf_amc" / "02_root_1e300.amc", corpus / "bad" / "02_root_1e300.amc");
+  const fs::path cfg = write_config(corpus);
+  std::string output;
+  EXPECT_EQ(run_footfall("'" + cfg.string() + "' --threads 2", &output), 1) << output;
+
+  const fs::path out = corpus.parent_path() / "out";
+  std::map<std::string, json> by_id = clips_by_id(out);
+  struct Expected {
+    const char* id;
+    const char* file;
+    const char* code;
+    int line, column;
+    const char* says;
+  };
+  for (const Expected& e :
+       {Expected{"bad/value_range_root_1e300", "value_range_root_1e300.bvh", "value_range", 194, 1,
+                 "frame 7, Hips Xposition is '1e300'"},
+        Expected{"bad/value_range_offset_2e6", "value_range_offset_2e6.bvh", "value_range", 16, 20, "'LeftLeg'"},
+        Expected{"bad/value_range_motion_2e6", "value_range_motion_2e6.bvh", "value_range", 190, 68, "frame 3, "},
+        Expected{"bad/non_finite_offset_nan", "non_finite_offset_nan.bvh", "non_finite", 45, 21, "'RightLeg'"},
+        Expected{"bad/empty_zero_frames", "empty_zero_frames.bvh", "empty_clip", 186, 9, "no frames"},
+        Expected{"bad/02_root_1e300", "02_root_1e300.amc", "value_range", 185, 6, "frame 7, root Xposition"}}) {
+    SCOPED_TRACE(e.id);
+    ASSERT_EQ(by_id.count(e.id), 1u) << e.id;
+    const json& c = by_id[e.id];
+    EXPECT_EQ(c["status"], "failed") << c.dump(1);
+    EXPECT_EQ(c["error"]["file"], (corpus / "bad" / e.file).string());
+    EXPECT_EQ(c["error"]["code"], e.code) << c.dump(1);
+    EXPECT_EQ(c["error"]["line"], e.line) << c.dump(1);
+    EXPECT_EQ(c["error"]["column"], e.column) << c.dump(1);
+    EXPECT_NE(c["error"]["message"].get<std::string>().find(e.says), std::string::npos) << c.dump(1);
+    EXPECT_NE(output.find(c["error"]["formatted"].get<std::string>()), std::string::npos) << output;
+    EXPECT_TRUE(c.value("outputs", json::array()).empty()) << c.dump(1);
+    EXPECT_EQ(artefacts_under(out / e.id), std::vector<std::string>{}) << "a failed clip left outputs";
+  }
+  for (const char* id : {"good/07_12", "good/02_03"}) {
+    EXPECT_EQ(by_id[id]["status"], "converted") << by_id[id].dump(1);
+    EXPECT_EQ(artefacts_under(out / id).size(), 17u);  // 2 targets x 2 methods x 4, and clip.json
+  }
+  fs::remove_all(corpus.parent_path());
+}
+
+// A failure discovered after other targets of the clip wrote their files (here: one output
+// path is taken by a folder) fails the clip and takes every file of it away.
+TEST(Run, AClipThatFailsLateLeavesNoArtefactsOfAnyTarget) {
+  REQUIRE_FOOTFALL_EXE();
+  const fs::path corpus = make_corpus("run-late-failure", false);
+  const fs::path cfg = write_config(corpus);
+  const fs::path out = corpus.parent_path() / "out";
+  write_text(out / "good/07_12/aug-0/limb-vector-robust/stats.json/blocker", "not a stats file");
+  std::string output;
+  EXPECT_EQ(run_footfall("'" + cfg.string() + "' --threads 2", &output), 1) << output;
+  std::map<std::string, json> by_id = clips_by_id(out);
+  EXPECT_EQ(by_id["good/07_12"]["status"], "failed") << by_id["good/07_12"].dump(1);
+  EXPECT_EQ(by_id["good/07_12"]["error"]["file"].get<std::string>().find((out / "good/07_12").string()), 0u)
+      << by_id["good/07_12"].dump(1);
+  EXPECT_EQ(artefacts_under(out / "good/07_12"), std::vector<std::string>{});
+  EXPECT_TRUE(by_id["good/07_12"].value("outputs", json::array()).empty()) << by_id["good/07_12"].dump(1);
+  EXPECT_TRUE(fs::exists(out / "good/07_12/aug-0/limb-vector-robust/stats.json/blocker"));  // not ours
+  EXPECT_EQ(by_id["good/02_03"]["status"], "converted");
+  EXPECT_EQ(artefacts_under(out / "good/02_03").size(), 17u);
+  fs::remove_all(corpus.parent_path());
+}
+
+// Outputs of an earlier run describe other input: a clip that now fails loses them.
+TEST(Run, AClipThatNowFailsLosesTheArtefactsOfAnEarlierRun) {
+  REQUIRE_FOOTFALL_EXE();
+  const fs::path corpus = make_corpus("run-now-fails", false);
+  const fs::path cfg = write_config(corpus);
+  const fs::path out = corpus.parent_path() / "out";
+  std::string output;
+  ASSERT_EQ(run_footfall("'" + cfg.string() + "'", &output), 0) << output;
+  ASSERT_EQ(artefacts_under(out / "good/07_12").size(), 17u);
+  fs::copy_file(test::source_dir() / "tests/data/bvh/bad/value_range_root_1e300.bvh", corpus / "good/07_12.bvh",
+                fs::copy_options::overwrite_existing);
+  EXPECT_EQ(run_footfall("'" + cfg.string() + "'", &output), 1) << output;
+  EXPECT_NE(output.find((corpus / "good/07_12.bvh").string() + ":194:1: error: frame 7,"), std::string::npos)
+      << output;
+  EXPECT_EQ(artefacts_under(out / "good/07_12"), std::vector<std::string>{});
+  EXPECT_FALSE(fs::exists(out / "good/07_12"));
+  EXPECT_EQ(artefacts_under(out / "good/02_03").size(), 17u);
   fs::remove_all(corpus.parent_path());
 }
 
