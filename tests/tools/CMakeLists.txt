@@ -44,3 +44,10 @@ footfall_cli_test(inspect_bad_file_names_it 1 "bad_number\\.bvh:[0-9]+:[0-9]+: e
 add_test(NAME cli.retarget_output_paths_stdout_links_fifos_devices_folders
          COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:footfall> -DCLIP=${clip}
                  -DDIR=${FOOTFALL_CLI_OUT}/write_safety -P ${CMAKE_CURRENT_SOURCE_DIR}/write_safety.cmake)
+
+# GoogleTest runs of the CLI (tests/tools/*_test.cpp): every command against one table of
+# bad files.
+footfall_test_binary(footfall_tools_tests . footfall_core)
+if(TARGET footfall_tools_tests)
+  add_dependencies(footfall_tools_tests footfall)
+endif()
