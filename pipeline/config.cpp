@@ -215,7 +215,6 @@ std::string target_name(const TargetConfig& target, std::size_t index) {
   return "target-" + std::to_string(index);
 }
 
-std::string_view to_string(Artefact v) { return core::enum_name<Artefact>(kArtefactNames, v); }
 std::string_view to_string(TargetKind v) {
   switch (v) {
     case TargetKind::File: return "file";

@@ -147,16 +147,14 @@ struct RetargetConfig {
 // ---------------------------------------------------------------------------------------
 // Outputs and run control
 
-enum class Artefact { Tensor, Trajectory, Bvh, Stats };
-inline constexpr core::EnumName<Artefact> kArtefactNames[] = {{Artefact::Tensor, "tensor"},
-                                                              {Artefact::Trajectory, "trajectory"},
-                                                              {Artefact::Bvh, "bvh"},
-                                                              {Artefact::Stats, "stats"}};
+// Every registered artefact writer's name (pipeline/artefacts.h), in registration order:
+// the default of outputs.artefacts.
+std::vector<std::string> default_artefacts();
 
 struct OutputsConfig {
   std::string dir = "out";  // absolute after loading (relative to the config file's folder)
-  std::vector<Artefact> artefacts{Artefact::Tensor, Artefact::Trajectory, Artefact::Bvh,
-                                  Artefact::Stats};
+  // Artefact writers to run, by name (pipeline/artefacts.h: tensor, trajectory, bvh, stats).
+  std::vector<std::string> artefacts = default_artefacts();
   io::ExrPixelType exr_pixel_type = io::ExrPixelType::Float;         // io::kExrPixelTypeNames
   io::ExrCompression exr_compression = io::ExrCompression::Zip;      // io::kExrCompressionNames
 
@@ -278,7 +276,6 @@ std::string config_fingerprint(const RunConfig& config);
 // Sorted.
 std::vector<std::string> known_key_paths();
 
-std::string_view to_string(Artefact v);
 std::string_view to_string(TargetKind v);
 
 }  // namespace footfall::pipeline

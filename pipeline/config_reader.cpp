@@ -235,6 +235,28 @@ bool Reader::list_ok(const Entry& e, const std::string& path, const std::string&
   return true;
 }
 
+std::optional<std::vector<std::string>> Reader::name_list(const Entry& e, const std::string& path,
+                                                          const std::vector<std::string>& known) {
+  if (!list_ok(e, path, "[" + (known.empty() ? std::string() : known[0]) + "]")) return std::nullopt;
+  const std::vector<std::string_view> names(known.begin(), known.end());
+  std::vector<std::string> out;
+  bool ok = true;
+  for (std::size_t i = 0; i < e.value.size(); ++i) {
+    const std::string item_path = path + "[" + std::to_string(i) + "]";
+    const YAML::Node n = e.value[i];
+    if (!n.IsScalar() || std::find(known.begin(), known.end(), n.Scalar()) == known.end()) {
+      unknown_value(n, e.value, item_path, names);
+      ok = false;
+    } else if (std::find(out.begin(), out.end(), n.Scalar()) != out.end()) {
+      error(item_path, n, "'" + n.Scalar() + "' is listed twice", e.value);
+      ok = false;
+    } else {
+      out.push_back(n.Scalar());
+    }
+  }
+  return ok ? std::optional<std::vector<std::string>>(std::move(out)) : std::nullopt;
+}
+
 std::string Reader::resolve(const std::string& p) const {
   const fs::path path(p);
   return (path.is_absolute() ? path : fs::path(dir_) / path).lexically_normal().string();

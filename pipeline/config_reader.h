@@ -93,6 +93,10 @@ class Reader {
     return ok ? std::optional<std::vector<E>>(std::move(out)) : std::nullopt;
   }
 
+  // A list of distinct names, each one of known, not empty.
+  std::optional<std::vector<std::string>> name_list(const Entry& e, const std::string& path,
+                                                    const std::vector<std::string>& known);
+
   // An absolute, lexically normal path: p against the config's folder.
   std::string resolve(const std::string& p) const;
 

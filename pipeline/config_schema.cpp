@@ -12,6 +12,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "core/proportions.h"
+#include "pipeline/artefacts.h"
 #include "pipeline/config.h"
 #include "pipeline/config_reader.h"
 
@@ -375,10 +376,12 @@ constexpr Field<OutputsConfig> kOutputsFields[] = {
      [](const OutputsConfig&, const EmitOptions& opt) { return opt.with_paths; }},
     {"artefacts",
      [](Reader& r, const Entry& e, const std::string& p, OutputsConfig& o) {
-       if (auto a = r.enum_list<Artefact>(e, p, kArtefactNames)) o.artefacts = std::move(*a);
+       if (auto a = r.name_list(e, p, artefact_names())) o.artefacts = std::move(*a);
      },
      [](YAML::Emitter& out, const OutputsConfig& o, const EmitOptions&) {
-       emit_enum_list<Artefact>(out, kArtefactNames, o.artefacts);
+       out << YAML::Flow << YAML::BeginSeq;
+       for (const std::string& a : o.artefacts) out << a;
+       out << YAML::EndSeq;
      }},
     {"exr",
      [](Reader& r, const Entry& e, const std::string& p, OutputsConfig& o) {

@@ -22,13 +22,6 @@ bool ends_with(std::string_view s, std::string_view suffix) {
   return s.size() >= suffix.size() && s.substr(s.size() - suffix.size()) == suffix;
 }
 
-bool looks_like_file(const std::string& target) {
-  const std::string l = core::ascii_lowercase(target);
-  if (ends_with(l, ".bvh") || ends_with(l, ".asf")) return true;
-  std::error_code ec;
-  return std::filesystem::is_regular_file(target, ec);
-}
-
 }  // namespace
 
 core::Result<TargetSkeleton> read_target_skeleton(const std::string& path, const LoadOptions& options) {
@@ -69,7 +62,7 @@ core::Result<TargetSkeleton> read_target_skeleton(const std::string& path, const
 
 core::Result<core::Skeleton> make_target_skeleton(const LoadedClip& source, const std::string& target) {
   core::BodyProportions proportions;
-  if (looks_like_file(target)) {
+  if (is_target_file(target)) {
     auto file = read_target_skeleton(target);
     if (!file.ok()) return file.error();
     auto p = core::proportions_from_skeleton(source.clip.skeleton, source.legs, file->skeleton, file->legs);
@@ -154,6 +147,18 @@ core::Result<core::ClipMetrics> measure_against_source(const LoadedClip& source,
   reference.ground_height_m = ground_height_m;
   return core::measure_retarget(source.poses, source_metrics.contacts, result.poses, dt,
                                 core::pelvis_joint(source.clip.skeleton, source.legs), reference, thresholds);
+}
+
+bool is_target_file(const std::string& target) {
+  const std::string l = core::ascii_lowercase(target);
+  if (ends_with(l, ".bvh") || ends_with(l, ".asf")) return true;
+  std::error_code ec;
+  return std::filesystem::is_regular_file(target, ec);
+}
+
+core::StatsSubject single_clip_subject(const LoadedClip& source, const std::string& input, const std::string& target) {
+  const std::string name = is_target_file(target) ? std::filesystem::path(target).stem().string() : target;
+  return {std::filesystem::path(input).stem().string(), input, source.sha256, name, target};
 }
 
 }  // namespace footfall::pipeline

@@ -9,6 +9,7 @@
 #include <string>
 #include <string_view>
 
+#include "core/clip_stats.h"
 #include "core/error.h"
 #include "core/kinematics.h"
 #include "core/metrics.h"
@@ -38,6 +39,14 @@ struct TargetSkeleton {
   std::string sha256;
 };
 core::Result<TargetSkeleton> read_target_skeleton(const std::string& path, const LoadOptions& options = {});
+
+// Whether a target string names a skeleton file (ends in .bvh or .asf, or names an
+// existing file) rather than a proportion spec.
+bool is_target_file(const std::string& target);
+
+// The statistics subject of one clip retargeted outside a run (`footfall retarget`,
+// Python's measure()): clip = the input's stem; target name = the file's stem or the spec.
+core::StatsSubject single_clip_subject(const LoadedClip& source, const std::string& input, const std::string& target);
 
 // A retargeted clip with everything measured on it.
 struct RetargetRun {

@@ -15,9 +15,8 @@ def test_measure_equals_the_cli_stats(walk, tmp_path, target, method):
     expected = json.loads(stats.read_text())
     result = footfall.retarget(walk, target, method=method)
     measured = footfall.measure(result, walk)
-    for key in ("scale", "ground_delta_m", "unreachable_frames", "source_leg_m", "target_leg_m", "ground_height_m",
-                "source", "retarget", "invariants", "target", "method", "input"):
-        assert measured[key] == expected[key], key
+    # One record, one schema: the whole dict is the CLI's stats.json.
+    assert measured == expected
     assert measured["ground_match"] == ("robust" if method == "limb-vector" else None)
 
 

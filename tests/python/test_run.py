@@ -39,19 +39,13 @@ def test_run_returns_the_manifest(library, walk):
     # The config's sample target draws the bodies sample_targets() draws.
     specs = [t["spec"].split(": ", 1)[1] for t in manifest["targets"] if t["name"].startswith("sample")]
     assert specs == footfall.sample_targets(2, 5)
-    # And the pipeline's statistics are measure()'s.
+    # And the pipeline's statistics are measure()'s: the same record, the same schema; only
+    # how the clip, input and target were named differs (a run names them by corpus id).
     stats = json.loads((library.parent / "out" / "16_05" / "uniform-80" / "limb-vector-robust" / "stats.json").read_text())
     measured = footfall.measure(footfall.retarget(walk, "uniform-80"))
-    # (stats.json still has its own layout of the same numbers: flags and quantities at the
-    # top level of "retargeted".)
-    retargeted, expected = stats["retargeted"], measured["retarget"]
-    for group in ("flags", "quantities"):
-        for name, value in expected[group].items():
-            assert retargeted[name] == value, name
-    for name in ("published", "contact_frames", "root_path_ratio", "foot_path_ratio", "scale", "frame_time_s"):
-        assert retargeted[name] == expected[name], name
-    assert stats["invariants"] == measured["invariants"]
-    assert (stats["scale"], stats["ground_delta_m"]) == (measured["scale"], measured["ground_delta_m"])
+    for key in ("clip", "input", "target"):
+        stats.pop(key), measured.pop(key)
+    assert stats == measured
 
 
 def test_overrides_replace_inputs_out_and_threads(library, tmp_path):

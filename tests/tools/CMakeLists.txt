@@ -45,9 +45,5 @@ add_test(NAME cli.retarget_output_paths_stdout_links_fifos_devices_folders
          COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:footfall> -DCLIP=${clip}
                  -DDIR=${FOOTFALL_CLI_OUT}/write_safety -P ${CMAKE_CURRENT_SOURCE_DIR}/write_safety.cmake)
 
-# GoogleTest runs of the CLI (tests/tools/*_test.cpp): every command against one table of
-# bad files.
-footfall_test_binary(footfall_tools_tests . footfall_core)
-if(TARGET footfall_tools_tests)
-  add_dependencies(footfall_tools_tests footfall)
-endif()
+# GoogleTest runs of the CLI (tests/tools/*_test.cpp) are the footfall_tools_tests binary
+# of tests/CMakeLists.txt.

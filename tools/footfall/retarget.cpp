@@ -72,9 +72,7 @@ int run_retarget(const RetargetArgs& a) {
   options.ground_height_m = a.ground_height_m;
   options.anchor_first_frame = a.anchor_first_frame;
   // A spec (not a file) is checked before anything is read: a bad spec is a usage error.
-  const std::string lower_target = core::ascii_lowercase(a.target);
-  const bool is_file = lower_target.ends_with(".bvh") || lower_target.ends_with(".asf") ||
-                       std::ifstream(a.target).good();
+  const bool is_file = pipeline::is_target_file(a.target);
   if (!is_file) {
     auto spec = core::parse_proportion_spec(a.target);
     if (!spec.ok()) {
@@ -107,10 +105,8 @@ int run_retarget(const RetargetArgs& a) {
     return 1;
   }
 
-  core::StatsSubject subject{std::filesystem::path(a.input).stem().string(), a.input, source->sha256,
-                             is_file ? std::filesystem::path(a.target).stem().string() : a.target, a.target};
   const core::RetargetStats stats =
-      core::summarise_retarget(std::move(subject), options, source->clip.skeleton, source->legs, run->result,
+      core::summarise_retarget(pipeline::single_clip_subject(*source, a.input, a.target), options, source->clip.skeleton, source->legs, run->result,
                                run->source_metrics, run->metrics, run->invariants.summary);
   if (!a.stats.empty()) {
     const std::string text = io::format_stats_json(stats);

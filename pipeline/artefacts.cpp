@@ -1,0 +1,39 @@
+#include "pipeline/artefacts.h"
+
+namespace footfall::pipeline {
+
+// Each defined in its own file under pipeline/artefacts/.
+const ArtefactWriter& tensor_artefact();
+const ArtefactWriter& trajectory_artefact();
+const ArtefactWriter& bvh_artefact();
+const ArtefactWriter& stats_artefact();
+
+namespace {
+
+// The registry: one line per artefact.
+const ArtefactWriter* const kWriters[] = {
+    &tensor_artefact(),
+    &trajectory_artefact(),
+    &bvh_artefact(),
+    &stats_artefact(),
+};
+
+}  // namespace
+
+std::span<const ArtefactWriter* const> artefact_writers() { return kWriters; }
+
+const ArtefactWriter* find_artefact_writer(std::string_view name) {
+  for (const ArtefactWriter* w : kWriters)
+    if (w->name() == name) return w;
+  return nullptr;
+}
+
+std::vector<std::string> default_artefacts() { return artefact_names(); }
+
+std::vector<std::string> artefact_names() {
+  std::vector<std::string> out;
+  for (const ArtefactWriter* w : kWriters) out.emplace_back(w->name());
+  return out;
+}
+
+}  // namespace footfall::pipeline

@@ -1,0 +1,77 @@
+// `trajectory`: trajectory.exr, heel and toe paths of the source (scaled) against the
+// result, the paper's Fig. 7 for every clip (docs/formats.md). Drawn as it is written.
+#include "io/exr/trajectory_image.h"
+#include "pipeline/artefacts.h"
+
+namespace footfall::pipeline {
+namespace {
+
+std::vector<Eigen::Vector3d> joint_track(const core::GlobalPoses& poses, int joint) {
+  std::vector<Eigen::Vector3d> out;
+  if (joint < 0) return out;
+  out.reserve(static_cast<size_t>(poses.num_frames));
+  for (int f = 0; f < poses.num_frames; ++f) out.push_back(poses.position(f, joint));
+  return out;
+}
+
+io::TrajectoryInput trajectory_input(const ArtefactInput& in) {
+  const LoadedClip& lc = *in.clip.loaded;
+  const core::RetargetResult& res = in.run.result;
+  const int frames = in.run.metrics.num_frames;
+  // The source scaled the way the method scales the root: about (x_a, ground, z_a).
+  Eigen::Vector3d anchor(0.0, in.clip.ground_height_m, 0.0);
+  if (in.ctx.cfg->retarget.anchor_first_frame && !res.root_carriers.empty()) {
+    const Eigen::Vector3d r0 = lc.poses.position(0, res.root_carriers.back());
+    anchor.x() = r0.x();
+    anchor.z() = r0.z();
+  }
+  auto scaled = [&](std::vector<Eigen::Vector3d> v) {
+    for (auto& p : v) p = anchor + res.scale * (p - anchor);
+    return v;
+  };
+  io::TrajectoryInput t;
+  t.root_m = joint_track(in.run.poses, core::pelvis_joint(lc.clip.skeleton, lc.legs));
+  for (int side = 0; side < 2; ++side) {
+    const auto s = static_cast<size_t>(side);
+    const core::LegChain& leg = lc.legs.legs[s];
+    const int tip = leg.toe_tip >= 0 && leg.toe_tip != leg.ankle ? leg.toe_tip : -1;
+    t.source[s].heel_m = scaled(joint_track(lc.poses, leg.ankle));
+    t.source[s].toe_m = scaled(joint_track(lc.poses, tip));
+    t.retargeted[s].heel_m = joint_track(in.run.poses, leg.ankle);
+    t.retargeted[s].toe_m = joint_track(in.run.poses, tip);
+    t.contact[s].resize(static_cast<size_t>(frames));
+    for (int f = 0; f < frames; ++f) t.contact[s][static_cast<size_t>(f)] = in.clip.source_metrics.contacts.foot(f, side);
+  }
+  t.distorted.resize(static_cast<size_t>(frames));
+  for (int f = 0; f < frames; ++f) t.distorted[static_cast<size_t>(f)] = in.run.metrics.flags[static_cast<size_t>(f)].distorted();
+  t.title = in.clip.outcome.task.id + " / " + in.target.name + " / " + in.variant.label;
+  return t;
+}
+
+class TrajectoryArtefact final : public ArtefactWriter {
+ public:
+  std::string_view name() const override { return "trajectory"; }
+  core::Result<PreparedFile> prepare(const ArtefactInput& in, StageTimes* times) const override {
+    const auto t0 = Clock::now();
+    auto input = std::make_shared<io::TrajectoryInput>(trajectory_input(in));
+    io::TrajectoryImageOptions opt;
+    opt.compression = in.ctx.cfg->outputs.exr_compression;
+    double* seconds = &times->trajectory_s;
+    *seconds += seconds_since(t0);
+    return PreparedFile{"trajectory.exr", {}, [input, opt, seconds](const std::string& path) {
+                          const auto t1 = Clock::now();
+                          core::Status st = io::write_trajectory_image(path, *input, opt);
+                          *seconds += seconds_since(t1);
+                          return st;
+                        }};
+  }
+};
+
+}  // namespace
+
+const ArtefactWriter& trajectory_artefact() {
+  static const TrajectoryArtefact writer;
+  return writer;
+}
+
+}  // namespace footfall::pipeline

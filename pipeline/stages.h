@@ -1,0 +1,117 @@
+// The flow graph's messages and stages (docs/pipeline.md):
+//
+//   ClipTask --ParseStage--> ParsedClip --ConvertStage--> ClipOutcome --RecordStage--> done
+//
+// ClipTask (pipeline/scan.h) names an input. ParseStage reads, validates, normalises and
+// measures the source (or finds the clip up to date, incremental runs); ConvertStage
+// retargets it to every target x method variant (a nested parallel_for) and writes the
+// artefacts (pipeline/artefacts.h) and OUT/<id>/clip.json; RecordStage (serial) collects
+// outcomes. Every stage turns any failure into a failed outcome: no exception leaves a
+// node, and every task gives exactly one outcome.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/clip_stats.h"
+#include "core/contacts.h"
+#include "core/error.h"
+#include "core/metrics.h"
+#include "io/report/corpus_files.h"
+#include "pipeline/config.h"
+#include "pipeline/load_clip.h"
+#include "pipeline/run.h"
+#include "pipeline/scan.h"
+#include "pipeline/targets.h"
+
+namespace footfall::pipeline {
+
+using Clock = std::chrono::steady_clock;
+inline double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// Everything the stages share, read-only while the graph runs.
+struct RunContext {
+  const RunConfig* cfg = nullptr;
+  std::vector<ResolvedTarget> targets;
+  std::vector<Variant> variants;
+  core::MetricThresholds thresholds;
+  std::filesystem::path out_dir;
+  std::string fingerprint;
+  std::string version;
+};
+
+// Writes bytes to OUT/rel (folders created) through io's safe write; adds the time to
+// *write_s. Returns the file's manifest record.
+core::Result<io::OutputFile> write_output(const RunContext& ctx, const std::string& rel, const std::string& bytes,
+                                          double* write_s);
+// The manifest record of OUT/rel as it is on disk.
+core::Result<io::OutputFile> hash_output(const RunContext& ctx, const std::string& rel);
+
+enum class ClipStatus { Converted, Failed, Skipped, NotRun };
+// manifest.json's spelling: converted, failed, "skipped (up to date)", "not run (fail-fast)".
+const char* status_name(ClipStatus s);
+std::optional<ClipStatus> status_from(const std::string& name);
+
+// What became of one clip: the message RecordStage collects.
+struct ClipOutcome {
+  ClipTask task;
+  ClipStatus status = ClipStatus::Converted;
+  std::string stage = "scan";  // the last stage reached
+  std::optional<core::Error> error;
+  io::ClipEntry entry;                      // the clip's manifest entry (clip.json)
+  std::vector<core::RetargetStats> rows;    // one per target x method
+  std::int64_t frames = 0;                  // source frames converted
+  StageTimes times;
+
+  // Marks the clip failed at stage with e (its file: the clip's, when e names none).
+  void fail(std::string at, core::Error e);
+};
+using OutcomePtr = std::shared_ptr<ClipOutcome>;
+
+// A source read and measured, on its way to ConvertStage. When outcome.status is not
+// Converted the clip is done (failed or up to date) and carries no clip.
+struct ParsedClip {
+  ClipOutcome outcome;
+  std::optional<LoadedClip> loaded;
+  std::string skeleton_sha256;  // the ASF of an AMC clip
+  core::ClipMetrics source_metrics;
+  double ground_height_m = 0.0;
+};
+using ParsedPtr = std::shared_ptr<ParsedClip>;
+
+struct ParseStage {
+  const RunContext* ctx;
+  ParsedPtr operator()(const ClipTask& task) const;
+};
+
+struct ConvertStage {
+  const RunContext* ctx;
+  OutcomePtr operator()(const ParsedPtr& parsed) const;
+};
+
+// Progress on stderr, when enabled: clips done, frames per second, ETA.
+struct Progress {
+  bool enabled = false;
+  int total = 0;
+  int done = 0;
+  std::int64_t frames = 0;
+  Clock::time_point start = Clock::now();
+  void update(std::int64_t clip_frames);
+};
+
+// Serial: the only node that touches the results, the progress line and the stop flag.
+struct RecordStage {
+  std::vector<OutcomePtr>* results;
+  Progress* progress;
+  std::atomic<bool>* stop;
+  bool fail_fast;
+  void operator()(OutcomePtr outcome) const;
+};
+
+}  // namespace footfall::pipeline
