@@ -46,10 +46,12 @@ RetargetStats summarise_retarget(StatsSubject subject, const RetargetOptions& op
   return s;
 }
 
-std::string method_label(const RetargetStats& stats) {
-  std::string label(method_name(stats.method));
-  if (stats.ground_match) label += "-" + std::string(ground_match_name(*stats.ground_match));
+std::string method_label(RetargetMethod method, std::optional<GroundMatch> ground_match) {
+  std::string label(method_name(method));
+  if (ground_match) label += "-" + std::string(ground_match_name(*ground_match));
   return label;
 }
+
+std::string method_label(const RetargetStats& stats) { return method_label(stats.method, stats.ground_match); }
 
 }  // namespace footfall::core

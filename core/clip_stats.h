@@ -69,6 +69,7 @@ RetargetStats summarise_retarget(StatsSubject subject, const RetargetOptions& op
 
 // The method's label in summary.csv and report.md, as `footfall run` names its method
 // folders: the method, then "-<ground match>" when it has one (limb-vector-robust, copy).
+std::string method_label(RetargetMethod method, std::optional<GroundMatch> ground_match);
 std::string method_label(const RetargetStats& stats);
 
 }  // namespace footfall::core

@@ -186,15 +186,6 @@ io::ClipEntry clip_entry(const RunContext& ctx, const ParsedClip& clip) {
   return entry;
 }
 
-void add_times(StageTimes& to, const StageTimes& t) {
-  to.retarget_s += t.retarget_s;
-  to.metrics_s += t.metrics_s;
-  to.encode_s += t.encode_s;
-  to.trajectory_s += t.trajectory_s;
-  to.bvh_s += t.bvh_s;
-  to.stats_s += t.stats_s;
-  to.write_s += t.write_s;
-}
 
 void convert(const RunContext& ctx, const ParsedClip& clip, ClipOutcome& job) {
   const size_t n_variants = ctx.variants.size();
@@ -212,7 +203,7 @@ void convert(const RunContext& ctx, const ParsedClip& clip, ClipOutcome& job) {
   });
   io::ClipEntry entry = clip_entry(ctx, clip);
   for (ItemResult& it : items) {
-    add_times(job.times, it.times);
+    job.times += it.times;
     for (const io::OutputFile& f : it.outputs) entry.outputs.push_back(f);
     if (it.error) {
       if (!job.error) job.fail(it.stage, *it.error);

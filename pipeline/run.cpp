@@ -174,19 +174,6 @@ void count_status(RunSummary& s, ClipStatus status) {
   }
 }
 
-void add_times(StageTimes& t, const StageTimes& j) {
-  t.parse_s += j.parse_s;
-  t.resample_s += j.resample_s;
-  t.source_metrics_s += j.source_metrics_s;
-  t.retarget_s += j.retarget_s;
-  t.metrics_s += j.metrics_s;
-  t.encode_s += j.encode_s;
-  t.trajectory_s += j.trajectory_s;
-  t.bvh_s += j.bvh_s;
-  t.stats_s += j.stats_s;
-  t.write_s += j.write_s;
-  t.hash_check_s += j.hash_check_s;
-}
 
 // Counts the outcomes into s and returns their manifest entries.
 std::vector<io::ClipEntry> summarise(const RunConfig& cfg, const std::vector<OutcomePtr>& results, RunSummary& s) {
@@ -199,7 +186,7 @@ std::vector<io::ClipEntry> summarise(const RunConfig& cfg, const std::vector<Out
       s.frames += j->frames;
       for (const core::RetargetStats& r : j->rows) s.target_frames += r.retarget.num_frames;
     }
-    add_times(s.times, j->times);
+    s.times += j->times;
     io::ClipEntry e = j->entry;
     e.id = j->task.id;
     e.input = j->task.rel_path;
@@ -391,6 +378,21 @@ RunOutcome run(const RunRequest& req) {
 }
 
 }  // namespace
+
+StageTimes& operator+=(StageTimes& t, const StageTimes& j) {
+  t.parse_s += j.parse_s;
+  t.resample_s += j.resample_s;
+  t.source_metrics_s += j.source_metrics_s;
+  t.retarget_s += j.retarget_s;
+  t.metrics_s += j.metrics_s;
+  t.encode_s += j.encode_s;
+  t.trajectory_s += j.trajectory_s;
+  t.bvh_s += j.bvh_s;
+  t.stats_s += j.stats_s;
+  t.write_s += j.write_s;
+  t.hash_check_s += j.hash_check_s;
+  return t;
+}
 
 RunOutcome run_pipeline(const RunRequest& req) {
   try {

@@ -81,6 +81,8 @@ struct StageTimes {
   double write_s = 0.0;      // writing files and hashing them
   double hash_check_s = 0.0; // incremental: checking previous outputs
 };
+// Adds every stage's time of b to a.
+StageTimes& operator+=(StageTimes& a, const StageTimes& b);
 
 struct ClipFailure {
   std::string id;

@@ -4,6 +4,7 @@
 #include <set>
 
 #include "core/ascii.h"
+#include "core/clip_stats.h"
 #include "pipeline/retarget_clip.h"
 
 namespace footfall::pipeline {
@@ -104,10 +105,10 @@ std::vector<Variant> resolve_variants(const RetargetConfig& r) {
   for (core::RetargetMethod m : r.methods) {
     if (m == core::RetargetMethod::LimbVector) {
       for (core::GroundMatch g : r.ground_match) {
-        out.push_back({m, g, "limb-vector-" + std::string(core::ground_match_name(g))});
+        out.push_back({m, g, core::method_label(m, g)});
       }
     } else {
-      out.push_back({m, core::GroundMatch::Robust, std::string(core::method_name(m))});
+      out.push_back({m, core::GroundMatch::Robust, core::method_label(m, std::nullopt)});
     }
   }
   return out;
