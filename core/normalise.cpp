@@ -33,15 +33,18 @@ std::string_view value_source_name(ValueSource source) {
 }
 
 std::string_view up_axis_name(UpAxis up) {
-  switch (up) {
-    case UpAxis::Y: return "Y";
-    case UpAxis::Z: return "Z";
-    case UpAxis::NegY: return "-Y";
-    case UpAxis::NegZ: return "-Z";
-    case UpAxis::X: return "X";
-    case UpAxis::NegX: return "-X";
-  }
-  return "?";
+  // The display form of kUpAxisNames' spelling, upper-cased: one spelling of each axis.
+  static const std::array<std::string, std::size(kUpAxisNames)> kUpper = [] {
+    std::array<std::string, std::size(kUpAxisNames)> out;
+    for (const EnumName<UpAxis>& e : kUpAxisNames) {
+      std::string name(e.name);
+      for (char& c : name) c = (c >= 'a' && c <= 'z') ? static_cast<char>(c - 'a' + 'A') : c;
+      out[static_cast<size_t>(e.value)] = std::move(name);
+    }
+    return out;
+  }();
+  const auto i = static_cast<size_t>(up);
+  return i < kUpper.size() ? std::string_view(kUpper[i]) : std::string_view("?");
 }
 
 UnitGuess detect_unit(const Skeleton& skeleton, const LegChains& legs) {

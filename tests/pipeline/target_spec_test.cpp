@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -146,6 +147,40 @@ TEST(TargetSpec, CommandLineAndConfigRefuseTheSameValues) {
                              item.substr(eq + 1) + "}\n";
     EXPECT_FALSE(validate_config_text(text, "", nullptr).empty());
   }
+}
+
+// The config holds core's and io's own types, so no enum, segment list or threshold set is
+// mirrored (they were: kSegmentCount was 10 in the config and 11 in core). A mirror would
+// fail to compile here.
+static_assert(std::is_same_v<decltype(RetargetConfig::methods)::value_type, core::RetargetMethod>);
+static_assert(std::is_same_v<decltype(RetargetConfig::ground_match)::value_type, core::GroundMatch>);
+static_assert(std::is_same_v<decltype(TargetConfig::segments), core::BodyProportions>);
+static_assert(std::is_same_v<decltype(TargetConfig::sample), core::SampleSpec>);
+static_assert(std::is_same_v<decltype(RunConfig::metrics), core::MetricThresholds>);
+static_assert(std::is_same_v<decltype(OutputsConfig::exr_compression), io::ExrCompression>);
+static_assert(std::is_same_v<decltype(InputsConfig::formats)::value_type, core::SourceFormat>);
+
+TEST(OneVocabulary, EveryNameCoreSpellsIsAcceptedByTheConfigAndNoOther) {
+  for (const auto& m : core::kRetargetMethodNames) {
+    const std::string text = "retarget:\n  targets: [{preset: identity}]\n  methods: [" + std::string(m.name) + "]\n";
+    RunConfig cfg;
+    EXPECT_TRUE(validate_config_text(text, "", &cfg).empty()) << m.name;
+    EXPECT_EQ(cfg.retarget.methods, std::vector<core::RetargetMethod>{m.value});
+  }
+  for (const auto& c : io::kExrCompressionNames) {
+    const std::string text = "retarget:\n  targets: [{preset: identity}]\noutputs:\n  exr: {compression: " +
+                             std::string(c.name) + "}\n";
+    RunConfig cfg;
+    EXPECT_TRUE(validate_config_text(text, "", &cfg).empty()) << c.name;
+    EXPECT_EQ(cfg.outputs.exr_compression, c.value);
+  }
+  for (const std::string_view segment : core::kSegmentNames) {
+    const std::string text =
+        "retarget:\n  targets: [{segments: {" + std::string(segment) + ": 0.9}}]\n";
+    EXPECT_TRUE(validate_config_text(text, "", nullptr).empty()) << segment;
+    EXPECT_TRUE(core::parse_proportion_spec(std::string(segment) + "=0.9").ok()) << segment;
+  }
+  EXPECT_FALSE(validate_config_text("retarget:\n  targets: [{preset: identity}]\n  methods: [ik]\n", "", nullptr).empty());
 }
 
 TEST(SampleSpec, SamplesAreSeededNamedAndWithinTheConfiguredBounds) {
