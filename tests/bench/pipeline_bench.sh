@@ -55,7 +55,8 @@ if [ "${ONLY_DOUBLED:-0}" != 1 ]; then
   bench "1 thread " --input "$data" --threads 1
   bench "2 threads" --input "$data" --threads 2
 fi
-# The doubled corpus: a second root, a link to the same folder under another name, so the
-# copy's clips come after the originals (ids data2/...) as a second library would.
-ln -s "$(cd "$data" && pwd)" "$out/data2"
+# The doubled corpus: a second root, a copy of the corpus under another name, so the copy's
+# clips come after the originals (ids data2/...) as a second library would. (A symbolic link
+# to the same folder is the same root twice, which the scan refuses.)
+cp -r "$data" "$out/data2"
 bench "2 threads, corpus doubled" --input "$data" --input "$out/data2" --threads 2
