@@ -10,6 +10,7 @@ packages=(
   clang libclang-rt-14-dev
   assimp-utils libassimp-dev openexr openimageio-tools python3-openimageio python3-numpy
   pybind11-dev python3-dev python3-pytest
+  python3-torch python3-scipy python3-tqdm  # HumanML3D's own code, the oracle of tests/python/test_humanml3d.py
 )
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi

@@ -86,5 +86,6 @@ void bind_clip(py::module_& m);      // Clip, Result, read()
 void bind_retarget(py::module_& m);  // retarget(), sample_targets(), the names of methods and presets
 void bind_measure(py::module_& m);   // measure()
 void bind_run(py::module_& m);       // run()
+void bind_humanml3d(py::module_& m); // humanml3d(), humanml3d_offsets(), humanml3d_stats()
 
 }  // namespace footfall::python

@@ -12,4 +12,5 @@ PYBIND11_MODULE(_footfall, m) {
   footfall::python::bind_retarget(m);
   footfall::python::bind_measure(m);
   footfall::python::bind_run(m);
+  footfall::python::bind_humanml3d(m);
 }
