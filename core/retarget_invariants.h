@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/clip.h"
+#include "core/kinematics.h"
 #include "core/leg_chain.h"
 #include "core/retarget.h"
 
@@ -53,5 +54,13 @@ struct RetargetInvariants {
 // error 180 and ratio |L'| / 1e-12.
 RetargetInvariants measure_invariants(const Clip& source, const LegChains& legs, const RetargetResult& result,
                                       double ground_height_m = 0.0);
+
+// The same from packed tracks (core/kinematics.h) of the source and of the result, each
+// holding at least limb_vector_source_joints(legs) (asserted): hips, ankles and toe points.
+// The same values bit for bit, with no forward kinematics of whole skeletons: the pipeline
+// has these tracks from the retargeting (retarget_into) and from the source once per clip.
+// *out's storage is reused.
+void measure_invariants_into(const JointTracks& source, const JointTracks& target, const LegChains& legs,
+                             const RetargetResult& result, double ground_height_m, RetargetInvariants* out);
 
 }  // namespace footfall::core

@@ -1,5 +1,7 @@
 #include "core/retarget_invariants.h"
 
+#include <algorithm>
+
 #include "core/kinematics.h"
 #include "core/proportions.h"
 #include "tests/core/synthetic_humanoid.h"
@@ -30,6 +32,62 @@ TEST(RetargetInvariants, LimbVectorKeepsLegDirectionsLengthRatioAndFeet) {
     EXPECT_LT(inv.summary.max_foot_orientation_error_deg, 0.1) << preset;
     EXPECT_EQ(inv.summary.unreachable_frames, r->unreachable_frames);
   }
+}
+
+// The pipeline's fast path (measure_invariants_into on packed tracks of a few joints) must
+// give what the whole-skeleton measurement gives, bit for bit, for every method and for a
+// toe-less leg (the toe point is then the ankle).
+void expect_same_invariants(const Clip& clip, const LegChains& legs, const RetargetResult& r, double ground) {
+  const RetargetInvariants whole = measure_invariants(clip, legs, r, ground);
+  JointTracks src, tgt;
+  // Slot order differs between the two tracks on purpose: lookups go by joint.
+  std::vector<int> joints = limb_vector_source_joints(legs);
+  gather_tracks(forward_kinematics(clip.skeleton, clip.motion), joints, &src);
+  std::reverse(joints.begin(), joints.end());
+  joints.push_back(0);
+  forward_kinematics_tracks(r.skeleton, r.motion, joints, &tgt);
+  RetargetInvariants fast;
+  fast.frames.resize(3);  // stale contents must not leak through
+  measure_invariants_into(src, tgt, legs, r, ground, &fast);
+  const InvariantSummary& a = whole.summary;
+  const InvariantSummary& b = fast.summary;
+  EXPECT_EQ(a.frames, b.frames);
+  EXPECT_EQ(a.unreachable_frames, b.unreachable_frames);
+  EXPECT_EQ(a.unreachable_leg_frames, b.unreachable_leg_frames);
+  EXPECT_EQ(a.max_direction_error_deg, b.max_direction_error_deg);
+  EXPECT_EQ(a.mean_direction_error_deg, b.mean_direction_error_deg);
+  EXPECT_EQ(a.max_length_ratio_error, b.max_length_ratio_error);
+  EXPECT_EQ(a.max_foot_orientation_error_deg, b.max_foot_orientation_error_deg);
+  EXPECT_EQ(a.mean_foot_orientation_error_deg, b.mean_foot_orientation_error_deg);
+  EXPECT_EQ(a.max_direction_error_all_deg, b.max_direction_error_all_deg);
+  EXPECT_EQ(a.source_min_toe_height_m, b.source_min_toe_height_m);
+  EXPECT_EQ(a.target_min_toe_height_m, b.target_min_toe_height_m);
+  ASSERT_EQ(whole.frames.size(), fast.frames.size());
+  for (size_t f = 0; f < whole.frames.size(); ++f) {
+    for (size_t side = 0; side < 2; ++side) {
+      EXPECT_EQ(whole.frames[f][side].direction_error_deg, fast.frames[f][side].direction_error_deg);
+      EXPECT_EQ(whole.frames[f][side].length_ratio, fast.frames[f][side].length_ratio);
+      EXPECT_EQ(whole.frames[f][side].foot_orientation_error_deg, fast.frames[f][side].foot_orientation_error_deg);
+      EXPECT_EQ(whole.frames[f][side].reachable, fast.frames[f][side].reachable);
+    }
+  }
+}
+
+TEST(RetargetInvariants, FromTracksEqualTheWholeSkeletonMeasurementBitForBit) {
+  const Clip clip = make_walk_clip();
+  LegChains legs = humanoid_legs(clip.skeleton);
+  for (RetargetMethod m : {RetargetMethod::Copy, RetargetMethod::RootScale, RetargetMethod::LimbVector}) {
+    RetargetOptions o;
+    o.method = m;
+    o.ground_height_m = 0.02;
+    auto r = retarget(clip, legs, preset_target(clip.skeleton, "long-legs"), o);
+    ASSERT_TRUE(r.ok());
+    expect_same_invariants(clip, legs, *r, o.ground_height_m);
+  }
+  legs.legs[0].toe_tip = -1;  // the left toe point is the ankle
+  auto r = retarget(clip, legs, preset_target(clip.skeleton, "child"));
+  ASSERT_TRUE(r.ok());
+  expect_same_invariants(clip, legs, *r, 0.0);
 }
 
 TEST(RetargetInvariants, CopyAndRootScaleBreakTheInvariantsWhenProportionsDiffer) {
