@@ -184,6 +184,11 @@ outputs:
   # What to write per clip and target: tensor (EXR training tensor), trajectory (EXR
   # trajectory image), bvh (the retargeted clip), stats (per-clip statistics).
   artefacts: [tensor, trajectory, bvh, stats]
+  # Where a clip's artefacts go: per-clip (OUT/<id>/motion.exr, trajectory.exr and
+  # stats.json hold every target x method; the BVH stays one file per target x method,
+  # OUT/<id>/<target>/<method>/retargeted.bvh) or per-item (one file per artefact, target
+  # and method under OUT/<id>/<target>/<method>/). docs/formats.md, "Output layouts".
+  layout: per-item
   exr:
     # EXR pixel type: float or half.
     pixel_type: float

@@ -20,6 +20,20 @@ const ArtefactWriter* const kWriters[] = {
 
 }  // namespace
 
+core::Result<std::string> ArtefactWriter::combine(const RunContext&, const ParsedClip& clip, std::span<const ItemFile>,
+                                                  StageTimes*) const {
+  return core::make_error(core::ErrorCode::Internal, clip.outcome.task.path, 0, 0,
+                          "artefact '" + std::string(name()) + "' has no per-clip file");
+}
+
+const core::GlobalPoses& ArtefactInput::poses() const {
+  if (!buffers.poses_current) {
+    core::forward_kinematics(buffers.result.skeleton, buffers.result.motion, &buffers.poses);
+    buffers.poses_current = true;
+  }
+  return buffers.poses;
+}
+
 std::span<const ArtefactWriter* const> artefact_writers() { return kWriters; }
 
 const ArtefactWriter* find_artefact_writer(std::string_view name) {

@@ -20,14 +20,22 @@
 
 namespace footfall::pipeline {
 
-// One clip x target x method, retargeted and measured.
+// One clip x target x method, retargeted and measured, in its thread's buffers.
 struct ArtefactInput {
   const RunContext& ctx;
   const ParsedClip& clip;
   const ResolvedTarget& target;
   const Variant& variant;
-  const RetargetRun& run;             // result, poses, metrics, invariants
   const core::RetargetStats& stats;   // the item's statistics record
+  ItemBuffers& buffers;               // result, tracks, metrics, invariants
+
+  const core::RetargetResult& result() const { return buffers.result; }
+  const core::ClipMetrics& metrics() const { return buffers.metrics; }
+  // The result's globals of clip.tracked_joints (pelvis, foot points, hips, ankles).
+  const core::JointTracks& tracks() const { return buffers.tracks; }
+  // Every joint's globals of the result: forward kinematics on the first call of the item,
+  // into the thread's buffers. Only artefacts that need every joint should ask.
+  const core::GlobalPoses& poses() const;
 };
 
 // What a writer made ready: the file's bytes, or (for a file drawn as it is written, such
@@ -38,14 +46,30 @@ struct PreparedFile {
   std::function<core::Status(const std::string& path)> write;  // set: streamed, bytes unused
 };
 
+// One item's prepared file, on its way into the clip's file (per-clip layout).
+struct ItemFile {
+  std::string name;   // "<target>/<method>": the item's folder in the per-item layout
+  std::string bytes;  // what prepare gave
+  const core::RetargetStats* stats = nullptr;  // the item's statistics record
+};
+
 class ArtefactWriter {
  public:
   virtual ~ArtefactWriter() = default;
   // The config's spelling (outputs.artefacts), e.g. "tensor".
   virtual std::string_view name() const = 0;
   // Prepares the artefact; adds the time spent to its field of *times. Errors name the
-  // clip's file and say which target and method.
+  // clip's file and say which target and method. In the per-clip layout an artefact with
+  // a clip_file() gives bytes (no streamed write): combine() joins them.
   virtual core::Result<PreparedFile> prepare(const ArtefactInput& in, StageTimes* times) const = 0;
+  // The per-clip layout's file (OUT/<id>/<clip_file>), or "" for an artefact that stays a
+  // file per target x method in every layout.
+  virtual std::string_view clip_file() const { return {}; }
+  // Per-clip layout: the clip's file from its items' prepared files, in the run's target x
+  // method order. Called once per clip, after every item is ready. Errors name the clip's
+  // file (clip.outcome.task.path).
+  virtual core::Result<std::string> combine(const RunContext& ctx, const ParsedClip& clip,
+                                            std::span<const ItemFile> items, StageTimes* times) const;
 };
 
 // Every registered artefact, in registration order (the order outputs are listed in).

@@ -33,6 +33,7 @@
 #include "core/proportions.h"
 #include "core/raw_clip.h"
 #include "core/retarget.h"
+#include "core/schema.h"
 #include "io/exr/exr_options.h"
 
 namespace footfall::pipeline {
@@ -151,10 +152,23 @@ struct RetargetConfig {
 // the default of outputs.artefacts.
 std::vector<std::string> default_artefacts();
 
+// Where a clip's artefacts go (docs/formats.md, "Output layouts"):
+//   PerClip  one file per artefact and clip with every target x method inside:
+//            OUT/<id>/motion.exr and OUT/<id>/trajectory.exr hold one set of named parts
+//            per target x method ("<target>/<method>/joints", ...), OUT/<id>/stats.json one
+//            record each. The BVH stays a file per target x method
+//            (OUT/<id>/<target>/<method>/retargeted.bvh): BVH holds one motion.
+//   PerItem  one file per artefact, target and method: OUT/<id>/<target>/<method>/<file>.
+enum class OutputLayout { PerClip, PerItem };
+// Spellings (configs `outputs.layout`): per-clip | per-item.
+inline constexpr core::EnumName<OutputLayout> kOutputLayoutNames[] = {{OutputLayout::PerClip, "per-clip"},
+                                                                      {OutputLayout::PerItem, "per-item"}};
+
 struct OutputsConfig {
   std::string dir = "out";  // absolute after loading (relative to the config file's folder)
   // Artefact writers to run, by name (pipeline/artefacts.h: tensor, trajectory, bvh, stats).
   std::vector<std::string> artefacts = default_artefacts();
+  OutputLayout layout = OutputLayout::PerItem;                       // kOutputLayoutNames
   io::ExrPixelType exr_pixel_type = io::ExrPixelType::Float;         // io::kExrPixelTypeNames
   io::ExrCompression exr_compression = io::ExrCompression::Zip;      // io::kExrCompressionNames
 

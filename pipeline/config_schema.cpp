@@ -383,6 +383,13 @@ constexpr Field<OutputsConfig> kOutputsFields[] = {
        for (const std::string& a : o.artefacts) out << a;
        out << YAML::EndSeq;
      }},
+    {"layout",
+     [](Reader& r, const Entry& e, const std::string& p, OutputsConfig& o) {
+       if (auto v = r.enumeration<OutputLayout>(e.value, e.key_node, p, kOutputLayoutNames)) o.layout = *v;
+     },
+     [](YAML::Emitter& out, const OutputsConfig& o, const EmitOptions&) {
+       out << std::string(core::enum_name<OutputLayout>(kOutputLayoutNames, o.layout));
+     }},
     {"exr",
      [](Reader& r, const Entry& e, const std::string& p, OutputsConfig& o) {
        read_fields<OutputsConfig>(r, e.value, p, kExrFields, o, e.key_node);

@@ -25,8 +25,19 @@ struct ItemResult {
   core::RetargetStats row;
   std::vector<io::OutputFile> outputs;
   std::vector<std::string> written;  // paths (relative to OUT) this run wrote for the item
+  // Per-clip layout: what the item prepared for the clip's files, by writer index.
+  std::vector<std::pair<size_t, std::string>> held;
   StageTimes times;
 };
+
+bool in_clip_file(const RunContext& ctx, const ArtefactWriter& w) {
+  return ctx.cfg->outputs.layout == OutputLayout::PerClip && !w.clip_file().empty();
+}
+
+bool wanted(const RunContext& ctx, const ArtefactWriter& w) {
+  const auto& names = ctx.cfg->outputs.artefacts;
+  return std::find(names.begin(), names.end(), w.name()) != names.end();
+}
 
 // The target's skeleton for this clip: its proportions, or those a target file has
 // against this source.
@@ -42,17 +53,46 @@ core::Result<core::Skeleton> target_skeleton(const LoadedClip& lc, const Resolve
   return core::apply_proportions(lc.clip.skeleton, lc.legs, proportions);
 }
 
-// Retargets and measures one item; fills out->row. nullopt on failure (out->error set).
-std::optional<RetargetRun> retarget_item(const RunContext& ctx, const ParsedClip& clip, const ResolvedTarget& target,
-                                         const Variant& variant, ItemResult* out) {
+// The first non-finite value of the retargeted motion, as an error naming the clip's file
+// and frame; nullopt when every rotation and translation is finite (then so is every
+// global position: the source's are checked at load, and offsets are finite).
+std::optional<core::Error> find_non_finite_motion(const RunContext& ctx, const ParsedClip& clip,
+                                                  const ResolvedTarget& target, const Variant& variant,
+                                                  const core::RetargetResult& res) {
+  const core::Motion& m = res.motion;
+  for (int f = 0; f < m.num_frames; ++f) {
+    for (int j = 0; j < m.num_joints; ++j) {
+      const Eigen::Quaterniond& q = m.rotation(f, j);
+      const Eigen::Vector3d& t = m.translation(f, j);
+      if (q.coeffs().allFinite() && t.allFinite()) continue;
+      return core::make_error(
+          core::ErrorCode::Internal, clip.outcome.task.path, 0, 0,
+          fmt::format("target '{}', {}: {}: retargeted joint '{}' has rotation ({:.6g}, {:.6g}, {:.6g}, {:.6g}) and "
+                      "translation ({:.6g}, {:.6g}, {:.6g})",
+                      target.name, variant.label,
+                      frame_label(*clip.loaded, f, ctx.cfg->normalise.resample_fps.has_value()),
+                      res.skeleton.joints[static_cast<size_t>(j)].name, q.x(), q.y(), q.z(), q.w(), t.x(), t.y(),
+                      t.z()));
+    }
+  }
+  return std::nullopt;
+}
+
+// Retargets and measures one item into the thread's buffers (the fast path: the clip's
+// shared source side, packed tracks of only the joints the metrics and invariants read, no
+// per-item allocation once the buffers have held a clip this size); fills out->row. False
+// on failure (out->error set).
+bool retarget_item(const RunContext& ctx, const ParsedClip& clip, const ResolvedTarget& target,
+                   const Variant& variant, ItemBuffers& b, ItemResult* out) {
   const LoadedClip& lc = *clip.loaded;
   const ClipTask& task = clip.outcome.task;
+  b.poses_current = false;
   out->stage = "target";
   auto t0 = Clock::now();
   auto skeleton = target_skeleton(lc, target);
   if (!skeleton.ok()) {
     out->error = skeleton.error();
-    return std::nullopt;
+    return false;
   }
   out->stage = "retarget";
   core::RetargetOptions options;
@@ -60,32 +100,37 @@ std::optional<RetargetRun> retarget_item(const RunContext& ctx, const ParsedClip
   options.ground_match = variant.ground;
   options.ground_height_m = clip.ground_height_m;
   options.anchor_first_frame = ctx.cfg->retarget.anchor_first_frame;
-  auto run = retarget_only(lc, *skeleton, options);
-  if (!run.ok()) {
-    out->error = run.error();
-    return std::nullopt;
+  const core::Status st = core::retarget_into(lc.clip, lc.legs, *skeleton, options, &b.result, &b.scratch,
+                                              &clip.limb_source, clip.tracked_joints, &b.tracks);
+  if (!st.ok()) {
+    core::Error e = st.error();
+    if (e.file.empty()) e.file = task.path;
+    out->error = std::move(e);
+    return false;
   }
   out->times.retarget_s += seconds_since(t0);
+  // The retargeted motion must be finite, as the source is: a fault here is a bug, named
+  // with the clip's file and frame, and stops the item before anything is written.
+  if (auto fault = find_non_finite_motion(ctx, clip, target, variant, b.result)) {
+    out->error = std::move(*fault);
+    return false;
+  }
 
   out->stage = "metrics";
   t0 = Clock::now();
-  measure_run(lc, clip.source_metrics, clip.ground_height_m, ctx.thresholds, &*run);
+  core::RetargetReference reference;
+  reference.scale = b.result.scale;
+  reference.ground_height_m = clip.ground_height_m;
+  core::measure_retarget_into(clip.source_tracks, clip.source_metrics.contacts, b.tracks,
+                              lc.clip.motion.frame_time_s, clip.pelvis, reference, ctx.thresholds, &b.metrics,
+                              &b.metrics_scratch);
+  core::measure_invariants_into(clip.source_tracks, b.tracks, lc.legs, b.result, clip.ground_height_m,
+                                &b.invariants);
   out->times.metrics_s += seconds_since(t0);
   out->row = core::summarise_retarget({task.id, task.rel_path, lc.sha256, target.name, target.spec}, options,
-                                      lc.clip.skeleton, lc.legs, run->result, clip.source_metrics, run->metrics,
-                                      run->invariants.summary);
-  // The retargeted motion must be finite, as the source is: a fault here is a bug, named
-  // with the clip's file and frame, and stops the item before anything is written.
-  if (const auto fault = find_implausible_position(run->poses, std::numeric_limits<double>::infinity())) {
-    out->error = core::make_error(
-        core::ErrorCode::Internal, task.path, 0, 0,
-        fmt::format("target '{}', {}: {}: retargeted joint '{}' is at ({:.6g}, {:.6g}, {:.6g}) m", target.name,
-                    variant.label, frame_label(lc, fault->frame, ctx.cfg->normalise.resample_fps.has_value()),
-                    run->result.skeleton.joints[static_cast<size_t>(fault->joint)].name, fault->position.x(),
-                    fault->position.y(), fault->position.z()));
-    return std::nullopt;
-  }
-  return std::move(*run);
+                                      lc.clip.skeleton, lc.legs, b.result, clip.source_metrics, b.metrics,
+                                      b.invariants.summary);
+  return true;
 }
 
 // Prepares every configured artefact of the item, then writes them (streamed files
@@ -99,12 +144,20 @@ void export_item(const ArtefactInput& in, const std::string& dir, ItemResult* ou
   std::vector<Ready> ready;
   const auto& writers = artefact_writers();
   for (size_t w = 0; w < writers.size(); ++w) {
-    const auto& wanted = in.ctx.cfg->outputs.artefacts;
-    if (std::find(wanted.begin(), wanted.end(), writers[w]->name()) == wanted.end()) continue;
+    if (!wanted(in.ctx, *writers[w])) continue;
     auto file = writers[w]->prepare(in, &out->times);
     if (!file.ok()) {
       out->error = file.error();
       return;
+    }
+    if (in_clip_file(in.ctx, *writers[w])) {
+      if (file->write) {  // a writer that streams has no bytes to join
+        out->error = core::make_error(core::ErrorCode::Internal, in.clip.outcome.task.path, 0, 0,
+                                      "artefact '" + std::string(writers[w]->name()) + "' gave no bytes for its clip file");
+        return;
+      }
+      out->held.emplace_back(w, std::move(file->bytes));
+      continue;
     }
     ready.push_back({w, std::move(*file)});
   }
@@ -138,10 +191,9 @@ void export_item(const ArtefactInput& in, const std::string& dir, ItemResult* ou
 }
 
 void convert_item(const RunContext& ctx, const ParsedClip& clip, const ResolvedTarget& target, const Variant& variant,
-                  ItemResult* out) {
-  const std::optional<RetargetRun> run = retarget_item(ctx, clip, target, variant, out);
-  if (!run) return;
-  const ArtefactInput in{ctx, clip, target, variant, *run, out->row};
+                  ItemBuffers& buffers, ItemResult* out) {
+  if (!retarget_item(ctx, clip, target, variant, buffers, out)) return;
+  const ArtefactInput in{ctx, clip, target, variant, out->row, buffers};
   export_item(in, clip.outcome.task.id + "/" + target.name + "/" + variant.label + "/", out);
 }
 
@@ -149,15 +201,43 @@ void convert_item(const RunContext& ctx, const ParsedClip& clip, const ResolvedT
 // failure goes again, with the folders that leaves empty (up to OUT). What an earlier run
 // wrote for it is the stale-output housekeeping's (output_tree.h), which removes only
 // files that still hold the bytes Footfall recorded.
-void remove_written(const RunContext& ctx, const std::vector<ItemResult>& items) {
+void remove_written(const RunContext& ctx, const std::vector<std::string>& written) {
   std::error_code ec;
-  for (const ItemResult& it : items) {
-    for (const std::string& rel : it.written) {
-      fs::remove(ctx.out_dir / rel, ec);
-      for (fs::path dir = fs::path(rel).parent_path(); !dir.empty(); dir = dir.parent_path()) {
-        if (!fs::remove(ctx.out_dir / dir, ec)) break;  // not empty
+  for (const std::string& rel : written) {
+    fs::remove(ctx.out_dir / rel, ec);
+    for (fs::path dir = fs::path(rel).parent_path(); !dir.empty(); dir = dir.parent_path()) {
+      if (!fs::remove(ctx.out_dir / dir, ec)) break;  // not empty
+    }
+  }
+}
+
+// Per-clip layout: joins what every item held for each clip file and writes
+// OUT/<id>/<clip_file>, listing the files first in the entry (registration order). A failure
+// fails the clip (job).
+void write_clip_files(const RunContext& ctx, const ParsedClip& clip, std::vector<ItemResult>& items,
+                      io::ClipEntry* entry, std::vector<std::string>* written, ClipOutcome* job) {
+  const auto& writers = artefact_writers();
+  const size_t n_variants = ctx.variants.size();
+  for (size_t w = 0; w < writers.size(); ++w) {
+    if (!wanted(ctx, *writers[w]) || !in_clip_file(ctx, *writers[w])) continue;
+    std::vector<ItemFile> parts;
+    parts.reserve(items.size());
+    for (size_t i = 0; i < items.size(); ++i) {
+      for (auto& [index, bytes] : items[i].held) {
+        if (index != w) continue;
+        parts.push_back({ctx.targets[i / n_variants].name + "/" + ctx.variants[i % n_variants].label, std::move(bytes),
+                         &items[i].row});
+        std::string().swap(bytes);
       }
     }
+    auto file = writers[w]->combine(ctx, clip, parts, &job->times);
+    parts.clear();
+    if (!file.ok()) return job->fail("export", file.error());
+    const std::string rel = job->task.id + "/" + std::string(writers[w]->clip_file());
+    auto f = write_output(ctx, rel, *file, &job->times.write_s);
+    if (!f.ok()) return job->fail("export", f.error());
+    written->push_back(rel);
+    entry->outputs.push_back(std::move(*f));
   }
 }
 
@@ -187,12 +267,12 @@ io::ClipEntry clip_entry(const RunContext& ctx, const ParsedClip& clip) {
 }
 
 
-void convert(const RunContext& ctx, const ParsedClip& clip, ClipOutcome& job) {
+void convert(const RunContext& ctx, ItemBufferStore& buffers, const ParsedClip& clip, ClipOutcome& job) {
   const size_t n_variants = ctx.variants.size();
   std::vector<ItemResult> items(ctx.targets.size() * n_variants);
   tbb::parallel_for(size_t{0}, items.size(), [&](size_t i) {
     try {
-      convert_item(ctx, clip, ctx.targets[i / n_variants], ctx.variants[i % n_variants], &items[i]);
+      convert_item(ctx, clip, ctx.targets[i / n_variants], ctx.variants[i % n_variants], buffers.local(), &items[i]);
     } catch (const std::exception& e) {
       items[i].error = core::make_error(core::ErrorCode::Internal, job.task.path, 0, 0, e.what());
       items[i].stage = "internal";
@@ -202,6 +282,10 @@ void convert(const RunContext& ctx, const ParsedClip& clip, ClipOutcome& job) {
     }
   });
   io::ClipEntry entry = clip_entry(ctx, clip);
+  std::vector<std::string> clip_written;
+  if (std::none_of(items.begin(), items.end(), [](const ItemResult& it) { return it.error.has_value(); })) {
+    write_clip_files(ctx, clip, items, &entry, &clip_written, &job);
+  }
   for (ItemResult& it : items) {
     job.times += it.times;
     for (const io::OutputFile& f : it.outputs) entry.outputs.push_back(f);
@@ -221,7 +305,8 @@ void convert(const RunContext& ctx, const ParsedClip& clip, ClipOutcome& job) {
     if (!f.ok()) job.fail("export", f.error());
   }
   if (job.status == ClipStatus::Failed) {
-    remove_written(ctx, items);
+    remove_written(ctx, clip_written);
+    for (const ItemResult& it : items) remove_written(ctx, it.written);
     entry.outputs.clear();
   }
   entry.rows.clear();  // job.rows holds them
@@ -233,7 +318,7 @@ void convert(const RunContext& ctx, const ParsedClip& clip, ClipOutcome& job) {
 OutcomePtr ConvertStage::operator()(const ParsedPtr& parsed) const {
   auto outcome = std::make_shared<ClipOutcome>(parsed->outcome);
   try {
-    if (outcome->status == ClipStatus::Converted) convert(*ctx, *parsed, *outcome);
+    if (outcome->status == ClipStatus::Converted) convert(*ctx, *buffers, *parsed, *outcome);
   } catch (const std::exception& e) {
     outcome->fail("internal", core::make_error(core::ErrorCode::Internal, outcome->task.path, 0, 0, e.what()));
   } catch (...) {

@@ -89,6 +89,13 @@ void parse(const RunContext* ctx, ParsedClip& p) {
   p.ground_height_m = cfg.retarget.ground_height_m.value_or(lc.floor.height_m);
   p.source_metrics = core::measure_source(lc.poses, lc.clip.motion.frame_time_s, lc.legs, lc.floor.height_m,
                                             ctx->thresholds);
+  // The source side every target shares (ParsedClip): tracks of the joints the items read.
+  p.pelvis = core::pelvis_joint(lc.clip.skeleton, lc.legs);
+  p.tracked_joints = core::metric_joints(p.source_metrics.contacts, p.pelvis);
+  for (int j : core::limb_vector_source_joints(lc.legs)) p.tracked_joints.push_back(j);
+  p.tracked_joints = core::track_joints(p.tracked_joints, lc.clip.skeleton.num_joints());
+  core::gather_tracks(lc.poses, p.tracked_joints, &p.source_tracks);
+  core::prepare_limb_vector_source(lc.clip, lc.legs, p.source_tracks, &p.limb_source);
   job.times.source_metrics_s += seconds_since(t0);
   job.frames = lc.clip.motion.num_frames;
 }

@@ -137,7 +137,8 @@ std::vector<OutcomePtr> run_graph(const RunContext& ctx, const std::vector<ClipT
   });
   flow::limiter_node<ClipTask> in_flight(g, static_cast<size_t>(std::max(1, cfg.run.max_clips_in_flight)));
   flow::function_node<ClipTask, ParsedPtr> parse(g, flow::unlimited, ParseStage{&ctx});
-  flow::function_node<ParsedPtr, OutcomePtr> convert(g, flow::unlimited, ConvertStage{&ctx});
+  ItemBufferStore item_buffers;
+  flow::function_node<ParsedPtr, OutcomePtr> convert(g, flow::unlimited, ConvertStage{&ctx, &item_buffers});
   flow::function_node<OutcomePtr, flow::continue_msg> record(
       g, flow::serial, [stage = RecordStage{&results, &progress, &stop, cfg.run.fail_fast}](OutcomePtr o) {
         stage(std::move(o));

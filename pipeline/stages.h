@@ -19,10 +19,14 @@
 #include <string>
 #include <vector>
 
+#include <oneapi/tbb/enumerable_thread_specific.h>
+
 #include "core/clip_stats.h"
 #include "core/contacts.h"
 #include "core/error.h"
 #include "core/metrics.h"
+#include "core/retarget.h"
+#include "core/retarget_invariants.h"
 #include "io/report/corpus_files.h"
 #include "pipeline/config.h"
 #include "pipeline/load_clip.h"
@@ -82,6 +86,14 @@ struct ParsedClip {
   std::string skeleton_sha256;  // the ASF of an AMC clip
   core::ClipMetrics source_metrics;
   double ground_height_m = 0.0;
+  // What every target of the clip shares, computed once: the joints whose globals the
+  // metrics, the invariants and the trajectory read (core::metric_joints and
+  // core::limb_vector_source_joints), the source's packed tracks of them, and the
+  // limb-vector method's source side (core::prepare_limb_vector_source).
+  std::vector<int> tracked_joints;
+  int pelvis = 0;
+  core::JointTracks source_tracks;
+  core::LimbVectorSource limb_source;
 };
 using ParsedPtr = std::shared_ptr<ParsedClip>;
 
@@ -90,8 +102,25 @@ struct ParseStage {
   ParsedPtr operator()(const ClipTask& task) const;
 };
 
+// One thread's buffers for ConvertStage's items, reused from item to item: once a thread
+// has held a clip of some size, no item of a clip that size allocates whole-clip arrays.
+// An item uses its thread's buffers from start to end without waiting on other tasks, so
+// no other item can take them over in between.
+struct ItemBuffers {
+  core::RetargetResult result;
+  core::RetargetScratch scratch;
+  core::JointTracks tracks;  // the result's tracks of ParsedClip::tracked_joints
+  core::ClipMetrics metrics;
+  core::MetricsScratch metrics_scratch;
+  core::RetargetInvariants invariants;
+  core::GlobalPoses poses;  // every joint's globals: only for artefacts that need them
+  bool poses_current = false;
+};
+using ItemBufferStore = tbb::enumerable_thread_specific<ItemBuffers>;
+
 struct ConvertStage {
   const RunContext* ctx;
+  ItemBufferStore* buffers;
   OutcomePtr operator()(const ParsedPtr& parsed) const;
 };
 

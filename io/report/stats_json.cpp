@@ -57,6 +57,18 @@ core::Result<core::RetargetStats> parse_stats_json(std::string_view text, const 
                                                  [](rj::Reader& r, core::RetargetStats& s) { rj::visit_stats(r, s); });
 }
 
+std::string format_stats_records_json(const std::vector<core::RetargetStats>& records) {
+  return rj::format_document(
+      [&](rj::Writer& w) { w.array("records", records, [](rj::Writer& r, const auto& s) { rj::visit_stats(r, s); }); });
+}
+
+core::Result<std::vector<core::RetargetStats>> parse_stats_records_json(std::string_view text, const std::string& path) {
+  return rj::parse_document<std::vector<core::RetargetStats>>(
+      text, path, "stats records", [](rj::Reader& r, std::vector<core::RetargetStats>& out) {
+        r.array("records", out, [](rj::Reader& x, auto& s) { rj::visit_stats(x, s); });
+      });
+}
+
 std::string format_metrics_report_json(const MetricsReport& report) {
   return rj::format_document([&](rj::Writer& w) {
     w.field("file", report.file);

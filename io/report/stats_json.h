@@ -6,6 +6,7 @@
 
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "core/clip_stats.h"
 #include "core/error.h"
@@ -26,6 +27,14 @@ std::string format_stats_json(const core::RetargetStats& stats);
 // (with its line and column), another schema_version, a key missing or of the wrong type,
 // an unknown key; the message names the key ("retarget.flags.sliding.share").
 core::Result<core::RetargetStats> parse_stats_json(std::string_view text, const std::string& path);
+
+// The per-clip stats.json of `footfall run`'s per-clip layout (OUT/<id>/stats.json): every
+// target x method of one clip, {"records": [<stats record without schema_version>, ...],
+// "schema_version": 1}, records in the run's target x method order.
+std::string format_stats_records_json(const std::vector<core::RetargetStats>& records);
+// Reads it back; errors as parse_stats_json's, the key path naming the record
+// ("records[3].retarget.flags.sliding.share").
+core::Result<std::vector<core::RetargetStats>> parse_stats_records_json(std::string_view text, const std::string& path);
 
 // What `footfall stats --json` prints: the metrics of one clip on its own, or of a
 // retargeted clip against the source it was retargeted from (reference).

@@ -11,7 +11,7 @@ class BvhArtefact final : public ArtefactWriter {
   std::string_view name() const override { return "bvh"; }
   core::Result<PreparedFile> prepare(const ArtefactInput& in, StageTimes* times) const override {
     const auto t0 = Clock::now();
-    std::string text = io::format_bvh(in.run.result.skeleton, in.run.result.motion);
+    std::string text = io::format_bvh(in.result().skeleton, in.result().motion);
     times->bvh_s += seconds_since(t0);
     return PreparedFile{"retargeted.bvh", std::move(text), {}};
   }

@@ -7,9 +7,9 @@ namespace footfall::pipeline {
 namespace {
 
 io::TensorInput tensor_input(const ArtefactInput& in) {
-  const core::RetargetResult& res = in.run.result;
-  const core::GlobalPoses& poses = in.run.poses;
-  const core::ClipMetrics& metrics = in.run.metrics;
+  const core::RetargetResult& res = in.result();
+  const core::GlobalPoses& poses = in.poses();
+  const core::ClipMetrics& metrics = in.metrics();
   const core::FootContacts& contacts = in.clip.source_metrics.contacts;
   io::TensorInput t;
   t.skeleton = &res.skeleton;

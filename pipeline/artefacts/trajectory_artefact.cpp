@@ -6,18 +6,22 @@
 namespace footfall::pipeline {
 namespace {
 
-std::vector<Eigen::Vector3d> joint_track(const core::GlobalPoses& poses, int joint) {
+// A joint's positions over the clip from packed tracks that hold it
+// (ParsedClip::tracked_joints); empty for joint -1.
+std::vector<Eigen::Vector3d> joint_track(const core::JointTracks& tracks, int joint) {
   std::vector<Eigen::Vector3d> out;
   if (joint < 0) return out;
-  out.reserve(static_cast<size_t>(poses.num_frames));
-  for (int f = 0; f < poses.num_frames; ++f) out.push_back(poses.position(f, joint));
+  const int slot = tracks.slot(joint);
+  if (slot < 0) return out;
+  out.reserve(static_cast<size_t>(tracks.num_frames));
+  for (int f = 0; f < tracks.num_frames; ++f) out.push_back(tracks.position(f, slot));
   return out;
 }
 
 io::TrajectoryInput trajectory_input(const ArtefactInput& in) {
   const LoadedClip& lc = *in.clip.loaded;
-  const core::RetargetResult& res = in.run.result;
-  const int frames = in.run.metrics.num_frames;
+  const core::RetargetResult& res = in.result();
+  const int frames = in.metrics().num_frames;
   // The source scaled the way the method scales the root: about (x_a, ground, z_a).
   Eigen::Vector3d anchor(0.0, in.clip.ground_height_m, 0.0);
   if (in.ctx.cfg->retarget.anchor_first_frame && !res.root_carriers.empty()) {
@@ -30,20 +34,20 @@ io::TrajectoryInput trajectory_input(const ArtefactInput& in) {
     return v;
   };
   io::TrajectoryInput t;
-  t.root_m = joint_track(in.run.poses, core::pelvis_joint(lc.clip.skeleton, lc.legs));
+  t.root_m = joint_track(in.tracks(), in.clip.pelvis);
   for (int side = 0; side < 2; ++side) {
     const auto s = static_cast<size_t>(side);
     const core::LegChain& leg = lc.legs.legs[s];
     const int tip = leg.toe_tip >= 0 && leg.toe_tip != leg.ankle ? leg.toe_tip : -1;
-    t.source[s].heel_m = scaled(joint_track(lc.poses, leg.ankle));
-    t.source[s].toe_m = scaled(joint_track(lc.poses, tip));
-    t.retargeted[s].heel_m = joint_track(in.run.poses, leg.ankle);
-    t.retargeted[s].toe_m = joint_track(in.run.poses, tip);
+    t.source[s].heel_m = scaled(joint_track(in.clip.source_tracks, leg.ankle));
+    t.source[s].toe_m = scaled(joint_track(in.clip.source_tracks, tip));
+    t.retargeted[s].heel_m = joint_track(in.tracks(), leg.ankle);
+    t.retargeted[s].toe_m = joint_track(in.tracks(), tip);
     t.contact[s].resize(static_cast<size_t>(frames));
     for (int f = 0; f < frames; ++f) t.contact[s][static_cast<size_t>(f)] = in.clip.source_metrics.contacts.foot(f, side);
   }
   t.distorted.resize(static_cast<size_t>(frames));
-  for (int f = 0; f < frames; ++f) t.distorted[static_cast<size_t>(f)] = in.run.metrics.flags[static_cast<size_t>(f)].distorted();
+  for (int f = 0; f < frames; ++f) t.distorted[static_cast<size_t>(f)] = in.metrics().flags[static_cast<size_t>(f)].distorted();
   t.title = in.clip.outcome.task.id + " / " + in.target.name + " / " + in.variant.label;
   return t;
 }
