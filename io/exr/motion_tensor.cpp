@@ -17,6 +17,7 @@
 #include <OpenEXR/ImfStringAttribute.h>
 #include <OpenEXR/ImfStringVectorAttribute.h>
 
+#include "core/ascii.h"
 #include "io/exr/exr_internal.h"
 
 namespace footfall::io {
@@ -33,7 +34,7 @@ constexpr const char* kPrefix = "footfall:";
 const std::set<std::string>& reserved_keys() {
   static const std::set<std::string> keys = {
       "jointNames", "parents", "endSites", "fps", "scale", "formatVersion", "units", "upAxis",
-      "channelOrder", "rotationSpace", "positionSpace", "footfallVersion", "frameChannels"};
+      "channelOrder", "rotationSpace", "positionSpace", "footfallVersion", "frameChannels", "layout"};
   return keys;
 }
 // Reading allocates frames x joints x 7 floats; refuse headers that would need more.
@@ -108,9 +109,12 @@ bool fps_rational(double fps, Imf::Rational* out) {
   return false;
 }
 
-// Frames per block handed to OpenEXR: a multiple of every chunk height (ZIP 16, PIZ 32),
-// and small enough (256 x 31 joints x 28 bytes = 222 KB) to stay in cache.
+// Frame-rows: frames per block handed to OpenEXR: a multiple of every chunk height (ZIP 16,
+// PIZ 32), and small enough (256 x 31 joints x 28 bytes = 222 KB) to stay in cache.
 constexpr int kBlockFrames = 256;
+// Time-rows: joints (scanlines) per block: one ZIP chunk, 16 x frames x 28 bytes (450 KB
+// for 1,000 frames).
+constexpr int kBlockJoints = 16;
 
 // Pixel blocks behind the frame buffers; they live as long as the write.
 struct Buffers {
@@ -155,7 +159,12 @@ core::Result<std::vector<exr_detail::PartToWrite>> build_parts(const std::string
     }
   }
 
-  const Imath::Box2i display(Imath::V2i(0, 0), Imath::V2i(joints - 1, frames - 1));
+  const bool time_rows = in.layout == TensorLayout::TimeRows;
+  // Width and height of the joints part: x runs along time in time-rows.
+  const int width = time_rows ? frames : joints;
+  const int height = time_rows ? joints : frames;
+  const Imath::Box2i display(Imath::V2i(0, 0), Imath::V2i(width - 1, height - 1));
+  const std::string layout(tensor_layout_name(in.layout));
   const Imf::Compression compression = exr_detail::to_imf(options.compression);
   std::vector<exr_detail::PartToWrite> parts(2);
 
@@ -182,6 +191,7 @@ core::Result<std::vector<exr_detail::PartToWrite>> build_parts(const std::string
     h.insert(key("fps"), Imf::DoubleAttribute(in.fps));
     h.insert(key("scale"), Imf::DoubleAttribute(in.scale));
     h.insert(key("formatVersion"), Imf::IntAttribute(kMotionTensorFormatVersion));
+    h.insert(key("layout"), Imf::StringAttribute(layout));
     h.insert(key("units"), Imf::StringAttribute("m"));
     h.insert(key("upAxis"), Imf::StringAttribute("Y"));
     h.insert(key("channelOrder"), Imf::StringAttribute("rot.x rot.y rot.z rot.w pos.x pos.y pos.z"));
@@ -194,7 +204,9 @@ core::Result<std::vector<exr_detail::PartToWrite>> build_parts(const std::string
     if (fps_rational(in.fps, &rate)) Imf::addFramesPerSecond(h, rate);
 
     const bool as_half = type == Imf::HALF;
-    const size_t block_pixels = static_cast<size_t>(kBlockFrames) * static_cast<size_t>(joints);
+    // One block: block_rows scanlines of `width` pixels.
+    const int block_rows = time_rows ? kBlockJoints : kBlockFrames;
+    const size_t block_pixels = static_cast<size_t>(block_rows) * static_cast<size_t>(width);
     buf->rot.resize(block_pixels * 4);
     buf->pos.resize(block_pixels * 3);
     if (as_half) {
@@ -203,13 +215,13 @@ core::Result<std::vector<exr_detail::PartToWrite>> build_parts(const std::string
     }
     const core::Motion* motion = in.motion;
     const core::GlobalPoses* poses = in.poses;
-    parts[0].block_lines = kBlockFrames;
-    parts[0].lines = [buf, motion, poses, joints, type, as_half](int first, int count) {
-      const size_t n = static_cast<size_t>(count) * static_cast<size_t>(joints);
-      const size_t base = static_cast<size_t>(first) * static_cast<size_t>(joints);
-      for (size_t i = 0; i < n; ++i) {
-        const Eigen::Quaterniond& q = motion->rotations[base + i];
-        const Eigen::Vector3d& p = poses->positions[base + i];
+    parts[0].block_lines = block_rows;
+    parts[0].lines = [buf, motion, poses, frames, joints, width, time_rows, type, as_half](int first, int count) {
+      // Block pixel i (row-major over the block's rows) holds (frame, joint) = at(i).
+      const auto fill = [&](size_t i, int f, int j) {
+        const size_t src = static_cast<size_t>(f) * static_cast<size_t>(joints) + static_cast<size_t>(j);
+        const Eigen::Quaterniond& q = motion->rotations[src];
+        const Eigen::Vector3d& p = poses->positions[src];
         float* r = &buf->rot[i * 4];
         r[0] = static_cast<float>(q.x());
         r[1] = static_cast<float>(q.y());
@@ -219,6 +231,18 @@ core::Result<std::vector<exr_detail::PartToWrite>> build_parts(const std::string
         x[0] = static_cast<float>(p.x());
         x[1] = static_cast<float>(p.y());
         x[2] = static_cast<float>(p.z());
+      };
+      const size_t row_pixels = static_cast<size_t>(width);
+      const size_t n = static_cast<size_t>(count) * row_pixels;
+      if (time_rows) {
+        // Rows are joints first .. first + count - 1; frame-major source order for locality.
+        for (int f = 0; f < frames; ++f) {
+          for (int r = 0; r < count; ++r) fill(static_cast<size_t>(r) * row_pixels + static_cast<size_t>(f), f, first + r);
+        }
+      } else {
+        for (int r = 0; r < count; ++r) {
+          for (int j = 0; j < joints; ++j) fill(static_cast<size_t>(r) * row_pixels + static_cast<size_t>(j), first + r, j);
+        }
       }
       if (as_half) {
         std::copy(buf->rot.begin(), buf->rot.begin() + static_cast<std::ptrdiff_t>(n * 4), buf->rot_half.begin());
@@ -229,24 +253,24 @@ core::Result<std::vector<exr_detail::PartToWrite>> build_parts(const std::string
                                 : reinterpret_cast<const char*>(buf->rot.data());
       const char* pos = as_half ? reinterpret_cast<const char*>(buf->pos_half.data())
                                 : reinterpret_cast<const char*>(buf->pos.data());
-      const size_t row_pixels = static_cast<size_t>(joints);
       const Imath::V2i origin(0, first);
       Imf::FrameBuffer fb;
       for (int k = 0; k < 4; ++k) {
-        fb.insert(kRotChannels[k], Imf::Slice::Make(type, rot + static_cast<size_t>(k) * sample, origin, joints,
+        fb.insert(kRotChannels[k], Imf::Slice::Make(type, rot + static_cast<size_t>(k) * sample, origin, width,
                                                     count, 4 * sample, 4 * sample * row_pixels));
       }
       for (int k = 0; k < 3; ++k) {
-        fb.insert(kPosChannels[k], Imf::Slice::Make(type, pos + static_cast<size_t>(k) * sample, origin, joints,
+        fb.insert(kPosChannels[k], Imf::Slice::Make(type, pos + static_cast<size_t>(k) * sample, origin, width,
                                                     count, 3 * sample, 3 * sample * row_pixels));
       }
       return fb;
     };
-    parts[0].height = frames;
+    parts[0].height = height;
   }
-  // Part "frames": width 1, float32 always (root positions need float precision).
+  // Part "frames": one pixel per frame (time-rows: one row; frame-rows: one column), float32
+  // always (root positions need float precision).
   {
-    const Imath::Box2i data(Imath::V2i(0, 0), Imath::V2i(0, frames - 1));
+    const Imath::Box2i data(Imath::V2i(0, 0), time_rows ? Imath::V2i(frames - 1, 0) : Imath::V2i(0, frames - 1));
     Imf::Header& h = parts[1].header;
     // Shared attributes (display window, pixel aspect) must match across parts.
     h = Imf::Header(display, data, 1.0f, Imath::V2f(0, 0), 1.0f, Imf::INCREASING_Y, compression);
@@ -256,11 +280,14 @@ core::Result<std::vector<exr_detail::PartToWrite>> build_parts(const std::string
     for (const auto& name : in.frame_channel_names) h.channels().insert(name, Imf::Channel(Imf::FLOAT));
     h.insert(key("fps"), Imf::DoubleAttribute(in.fps));
     h.insert(key("formatVersion"), Imf::IntAttribute(kMotionTensorFormatVersion));
+    h.insert(key("layout"), Imf::StringAttribute(layout));
     Imf::StringVector channel_names{kFrameIndexChannel};
     channel_names.insert(channel_names.end(), in.frame_channel_names.begin(),
                          in.frame_channel_names.end());
     h.insert(key("frameChannels"), Imf::StringVectorAttribute(channel_names));
 
+    // frame_data is frame-major, one record of frame_stride floats per frame; the part is
+    // one pixel thick, so the same stride steps frames along x (time-rows) or y (frame-rows).
     const size_t stride = sizeof(float) * static_cast<size_t>(buf->frame_stride);
     Imf::FrameBuffer fb;
     for (size_t c = 0; c < channel_names.size(); ++c) {
@@ -268,7 +295,7 @@ core::Result<std::vector<exr_detail::PartToWrite>> build_parts(const std::string
                                                    stride, stride));
     }
     parts[1].lines = [fb](int, int) { return fb; };
-    parts[1].height = frames;
+    parts[1].height = time_rows ? 1 : frames;
   }
   return parts;
 }
@@ -282,17 +309,45 @@ const A* find_attr(const Imf::Header& h, const std::string& name) {
   return h.findTypedAttribute<A>(key(name));
 }
 
-core::Result<MotionTensor> read_tensor_throwing(const std::string& path) {
+// The part names of tensor `name` ("" = the single-tensor file).
+std::string part_name(const std::string& name, const char* part) {
+  return name.empty() ? std::string(part) : name + "/" + part;
+}
+
+// The layout a joints part declares: version 1 is frame-rows (it predates footfall:layout),
+// version 2 names its layout.
+core::Result<TensorLayout> declared_layout(const std::string& path, const Imf::Header& jh, int version) {
+  if (version == 1) return TensorLayout::FrameRows;
+  if (version != kMotionTensorFormatVersion) {
+    return syntax(path, "motion tensor format version " + std::to_string(version) +
+                            " is not one this reader knows (1 and " +
+                            std::to_string(kMotionTensorFormatVersion) + ")");
+  }
+  const auto* layout = find_attr<Imf::StringAttribute>(jh, "layout");
+  if (!layout) return syntax(path, "format version 2 joints part lacks footfall:layout");
+  TensorLayout out;
+  if (!parse_tensor_layout(layout->value(), &out)) {
+    return syntax(path, "footfall:layout '" + layout->value() + "' is not a layout this reader knows (" +
+                            core::enum_names_text<TensorLayout>(kTensorLayoutNames) + ")");
+  }
+  return out;
+}
+
+core::Result<MotionTensor> read_tensor_throwing(const std::string& path, const std::string& tensor) {
   Imf::MultiPartInputFile file(path.c_str(), 0);
+  const std::string joints_name = part_name(tensor, kMotionTensorJointsPart);
+  const std::string frames_name = part_name(tensor, kMotionTensorFramesPart);
   int joints_part = -1, frames_part = -1;
   for (int i = 0; i < file.parts(); ++i) {
     const Imf::Header& h = file.header(i);
     if (!h.hasName()) continue;
-    if (h.name() == kMotionTensorJointsPart) joints_part = i;
-    if (h.name() == kMotionTensorFramesPart) frames_part = i;
+    if (h.name() == joints_name) joints_part = i;
+    if (h.name() == frames_name) frames_part = i;
   }
   if (joints_part < 0 || frames_part < 0) {
-    return syntax(path, "not a motion tensor: parts 'joints' and 'frames' are required");
+    const std::string missing = joints_part < 0 ? joints_name : frames_name;
+    return syntax(path, (tensor.empty() ? std::string("not a motion tensor") : "no motion tensor '" + tensor + "'") +
+                            ": the file has no part '" + missing + "'");
   }
   const Imf::Header& jh = file.header(joints_part);
   const Imf::Header& fh = file.header(frames_part);
@@ -301,6 +356,14 @@ core::Result<MotionTensor> read_tensor_throwing(const std::string& path) {
     return syntax(path, "motion tensor parts must be scanline images");
   }
   MotionTensor t;
+  const auto* version = find_attr<Imf::IntAttribute>(jh, "formatVersion");
+  if (!version) return syntax(path, "joints part lacks footfall:formatVersion");
+  t.format_version = version->value();
+  auto layout = declared_layout(path, jh, t.format_version);
+  if (!layout.ok()) return layout.error();
+  t.layout = layout.value();
+  const bool time_rows = t.layout == TensorLayout::TimeRows;
+
   const Imath::Box2i jw = jh.dataWindow();
   const Imath::Box2i fw = fh.dataWindow();
   const std::int64_t width = std::int64_t{jw.max.x} - jw.min.x + 1;
@@ -310,25 +373,24 @@ core::Result<MotionTensor> read_tensor_throwing(const std::string& path) {
   }
   const std::int64_t fwidth = std::int64_t{fw.max.x} - fw.min.x + 1;
   const std::int64_t fheight = std::int64_t{fw.max.y} - fw.min.y + 1;
-  if (fwidth != 1 || fheight != height) {
-    return syntax(path, "frames part must be 1 pixel wide and as tall as the joints part");
+  if (time_rows ? (fheight != 1 || fwidth != width) : (fwidth != 1 || fheight != height)) {
+    return syntax(path, time_rows ? "frames part must be 1 pixel tall and as wide as the joints part (time-rows)"
+                                  : "frames part must be 1 pixel wide and as tall as the joints part (frame-rows)");
   }
-  t.num_joints = static_cast<int>(width);
-  t.num_frames = static_cast<int>(height);
+  t.num_joints = static_cast<int>(time_rows ? height : width);
+  t.num_frames = static_cast<int>(time_rows ? width : height);
 
   const auto* names = find_attr<Imf::StringVectorAttribute>(jh, "jointNames");
   const auto* parents = find_attr<Imf::FloatVectorAttribute>(jh, "parents");
   const auto* end_sites = find_attr<Imf::FloatVectorAttribute>(jh, "endSites");
   const auto* fps = find_attr<Imf::DoubleAttribute>(jh, "fps");
   const auto* scale = find_attr<Imf::DoubleAttribute>(jh, "scale");
-  const auto* version = find_attr<Imf::IntAttribute>(jh, "formatVersion");
-  if (!names || !parents || !end_sites || !fps || !scale || !version) {
-    return syntax(path, "joints part lacks footfall:jointNames, parents, endSites, fps, scale or "
-                        "formatVersion");
+  if (!names || !parents || !end_sites || !fps || !scale) {
+    return syntax(path, "joints part lacks footfall:jointNames, parents, endSites, fps or scale");
   }
   const size_t nj = static_cast<size_t>(t.num_joints);
   if (names->value().size() != nj || parents->value().size() != nj || end_sites->value().size() != nj) {
-    return syntax(path, "footfall:jointNames/parents/endSites do not list one entry per column");
+    return syntax(path, "footfall:jointNames/parents/endSites do not list one entry per joint");
   }
   t.joint_names = names->value();
   for (size_t j = 0; j < nj; ++j) {
@@ -341,12 +403,6 @@ core::Result<MotionTensor> read_tensor_throwing(const std::string& path) {
   }
   t.fps = fps->value();
   t.scale = scale->value();
-  t.format_version = version->value();
-  if (t.format_version != kMotionTensorFormatVersion) {
-    return syntax(path, "motion tensor format version " + std::to_string(t.format_version) +
-                            " is not the supported version " +
-                            std::to_string(kMotionTensorFormatVersion));
-  }
   if (!exr_detail::from_imf(jh.compression(), &t.compression)) {
     return syntax(path, "joints part uses a lossy compression");
   }
@@ -358,7 +414,9 @@ core::Result<MotionTensor> read_tensor_throwing(const std::string& path) {
     }
   }
 
-  // Joints part pixels, converted to float whatever the file's type.
+  // Joints part pixels, converted to float whatever the file's type, into frame-major
+  // arrays: the step between frames is one frame record (nj pixels), between joints one
+  // pixel; time-rows has frames along x, frame-rows along y.
   const Imf::ChannelList& jc = jh.channels();
   bool first = true;
   for (const char* c : kRotChannels) {
@@ -373,20 +431,25 @@ core::Result<MotionTensor> read_tensor_throwing(const std::string& path) {
   const size_t n = nj * static_cast<size_t>(t.num_frames);
   t.rotations.assign(n * 4, 0.0f);
   t.positions.assign(n * 3, 0.0f);
+  const auto strides = [&](size_t pixel_bytes) {
+    const size_t joint_step = pixel_bytes;
+    const size_t frame_step = pixel_bytes * nj;
+    return time_rows ? std::pair{frame_step, joint_step} : std::pair{joint_step, frame_step};
+  };
   Imf::FrameBuffer jfb;
+  const auto [rx, ry] = strides(4 * sizeof(float));
+  const auto [px, py] = strides(3 * sizeof(float));
   for (int k = 0; k < 4; ++k) {
-    jfb.insert(kRotChannels[k], Imf::Slice::Make(Imf::FLOAT, t.rotations.data() + k, jw,
-                                                 4 * sizeof(float), 4 * sizeof(float) * nj));
+    jfb.insert(kRotChannels[k], Imf::Slice::Make(Imf::FLOAT, t.rotations.data() + k, jw, rx, ry));
   }
   for (int k = 0; k < 3; ++k) {
-    jfb.insert(kPosChannels[k], Imf::Slice::Make(Imf::FLOAT, t.positions.data() + k, jw,
-                                                 3 * sizeof(float), 3 * sizeof(float) * nj));
+    jfb.insert(kPosChannels[k], Imf::Slice::Make(Imf::FLOAT, t.positions.data() + k, jw, px, py));
   }
   Imf::InputPart jpart(file, joints_part);
   jpart.setFrameBuffer(jfb);
   jpart.readPixels(jw.min.y, jw.max.y);
 
-  // Frames part.
+  // Frames part: one pixel per frame; the same stride steps frames along x or y.
   for (auto it = fh.channels().begin(); it != fh.channels().end(); ++it) {
     t.frame_channel_names.push_back(it.name());
   }
@@ -404,7 +467,52 @@ core::Result<MotionTensor> read_tensor_throwing(const std::string& path) {
   return t;
 }
 
+core::Result<std::vector<std::string>> list_tensors_throwing(const std::string& path) {
+  Imf::MultiPartInputFile file(path.c_str(), 0);
+  std::set<std::string> names;
+  for (int i = 0; i < file.parts(); ++i) {
+    if (file.header(i).hasName()) names.insert(file.header(i).name());
+  }
+  const std::string joints_suffix = std::string("/") + kMotionTensorJointsPart;
+  std::vector<std::string> out;
+  for (int i = 0; i < file.parts(); ++i) {
+    if (!file.header(i).hasName()) continue;
+    const std::string& n = file.header(i).name();
+    std::string tensor;
+    if (n == kMotionTensorJointsPart) {
+      tensor = "";
+    } else if (n.size() > joints_suffix.size() && n.ends_with(joints_suffix)) {
+      tensor = n.substr(0, n.size() - joints_suffix.size());
+    } else {
+      continue;
+    }
+    if (names.count(part_name(tensor, kMotionTensorFramesPart))) out.push_back(tensor);
+  }
+  return out;
+}
+
+template <typename F>
+auto catching(const std::string& path, F&& f) -> decltype(f()) {
+  try {
+    return f();
+  } catch (const std::exception& e) {
+    return make_error(ErrorCode::Io, path, 0, 0, std::string("cannot read OpenEXR file: ") + e.what());
+  } catch (...) {
+    return make_error(ErrorCode::Io, path, 0, 0, "cannot read OpenEXR file: unknown exception");
+  }
+}
+
 }  // namespace
+
+std::string_view tensor_layout_name(TensorLayout layout) {
+  return core::enum_name<TensorLayout>(kTensorLayoutNames, layout);
+}
+
+bool parse_tensor_layout(std::string_view text, TensorLayout* out) {
+  const auto l = core::parse_enum<TensorLayout>(kTensorLayoutNames, core::ascii_lowercase(text));
+  if (l) *out = *l;
+  return l.has_value();
+}
 
 int MotionTensor::frame_channel(const std::string& name) const {
   for (size_t c = 0; c < frame_channel_names.size(); ++c) {
@@ -428,14 +536,12 @@ core::Status write_motion_tensor(const std::string& path, const TensorInput& inp
   return exr_detail::write_parts(path, parts.value(), options);
 }
 
-core::Result<MotionTensor> read_motion_tensor(const std::string& path) {
-  try {
-    return read_tensor_throwing(path);
-  } catch (const std::exception& e) {
-    return make_error(ErrorCode::Io, path, 0, 0, std::string("cannot read OpenEXR file: ") + e.what());
-  } catch (...) {
-    return make_error(ErrorCode::Io, path, 0, 0, "cannot read OpenEXR file: unknown exception");
-  }
+core::Result<MotionTensor> read_motion_tensor(const std::string& path, const std::string& name) {
+  return catching(path, [&] { return read_tensor_throwing(path, name); });
+}
+
+core::Result<std::vector<std::string>> list_motion_tensors(const std::string& path) {
+  return catching(path, [&] { return list_tensors_throwing(path); });
 }
 
 }  // namespace footfall::io

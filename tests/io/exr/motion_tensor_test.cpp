@@ -61,6 +61,201 @@ TEST(MotionTensor, RoundTripsNamesParentsAttributesAndFloatValuesExactly) {
   fs::remove_all(dir);
 }
 
+// Every value of t equals what fx encoded, exactly (float32 files).
+void expect_exact(const MotionTensor& t, const test::TensorFixture& fx) {
+  ASSERT_EQ(t.num_frames, fx.motion.num_frames);
+  ASSERT_EQ(t.num_joints, fx.skeleton.num_joints());
+  for (int f = 0; f < t.num_frames; ++f) {
+    for (int j = 0; j < t.num_joints; ++j) {
+      const Eigen::Quaterniond& q = fx.motion.rotation(f, j);
+      const Eigen::Vector3d& p = fx.poses.position(f, j);
+      const float* r = &t.rotations[t.index(f, j) * 4];
+      const float* x = &t.positions[t.index(f, j) * 3];
+      ASSERT_EQ(r[0], static_cast<float>(q.x())) << f << " " << j;
+      ASSERT_EQ(r[1], static_cast<float>(q.y())) << f << " " << j;
+      ASSERT_EQ(r[2], static_cast<float>(q.z())) << f << " " << j;
+      ASSERT_EQ(r[3], static_cast<float>(q.w())) << f << " " << j;
+      ASSERT_EQ(x[0], static_cast<float>(p.x())) << f << " " << j;
+      ASSERT_EQ(x[1], static_cast<float>(p.y())) << f << " " << j;
+      ASSERT_EQ(x[2], static_cast<float>(p.z())) << f << " " << j;
+    }
+  }
+  const size_t nc = t.frame_channel_names.size();
+  const size_t in_nc = fx.input.frame_channel_names.size();
+  ASSERT_EQ(nc, in_nc + 1);
+  for (size_t c = 0; c < in_nc; ++c) {
+    const int col = t.frame_channel(fx.input.frame_channel_names[c]);
+    ASSERT_GE(col, 0);
+    for (int f = 0; f < t.num_frames; ++f) {
+      ASSERT_EQ(t.frame_channels[static_cast<size_t>(f) * nc + static_cast<size_t>(col)],
+                fx.input.frame_channels[static_cast<size_t>(f) * in_nc + c]);
+    }
+  }
+  const int frame = t.frame_channel("frame");
+  ASSERT_GE(frame, 0);
+  for (int f = 0; f < t.num_frames; ++f) {
+    ASSERT_EQ(t.frame_channels[static_cast<size_t>(f) * nc + static_cast<size_t>(frame)], static_cast<float>(f));
+  }
+}
+
+TEST(MotionTensor, TimeRowsIsTheDefaultLayout) {
+  EXPECT_EQ(TensorInput{}.layout, TensorLayout::TimeRows);
+  EXPECT_EQ(tensor_layout_name(TensorLayout::TimeRows), "time-rows");
+  EXPECT_EQ(tensor_layout_name(TensorLayout::FrameRows), "frame-rows");
+  TensorLayout l = TensorLayout::TimeRows;
+  EXPECT_TRUE(parse_tensor_layout("Frame-Rows", &l));
+  EXPECT_EQ(l, TensorLayout::FrameRows);
+  EXPECT_FALSE(parse_tensor_layout("rows", &l));
+}
+
+TEST(MotionTensor, BothLayoutsRoundTripExactlyWithEveryCompression) {
+  // 37 frames and 5 joints: no multiple of a ZIP (16) or PIZ (32) chunk; in time-rows the
+  // joints part is one partial chunk.
+  test::TensorFixture fx(37);
+  for (TensorLayout layout : {TensorLayout::TimeRows, TensorLayout::FrameRows}) {
+    for (ExrCompression c : {ExrCompression::None, ExrCompression::Rle, ExrCompression::Zips,
+                             ExrCompression::Zip, ExrCompression::Piz}) {
+      SCOPED_TRACE(std::string(tensor_layout_name(layout)) + " " + std::string(exr_compression_name(c)));
+      TensorInput in = fx.input;
+      in.layout = layout;
+      ExrOptions options;
+      options.compression = c;
+      const fs::path dir = test::temp_dir("tensor-layouts");
+      const std::string path = (dir / "clip.exr").string();
+      ASSERT_TRUE(write_motion_tensor(path, in, options).ok());
+      auto t = read_motion_tensor(path);
+      ASSERT_TRUE(t.ok()) << core::format_error(t.error());
+      EXPECT_EQ(t->layout, layout);
+      EXPECT_EQ(t->format_version, 2);
+      EXPECT_EQ(t->compression, c);
+      EXPECT_EQ(t->string_attributes.at("layout"), tensor_layout_name(layout));
+      expect_exact(t.value(), fx);
+      fs::remove_all(dir);
+    }
+  }
+}
+
+TEST(MotionTensor, TimeRowsSpansManyChunksOfJoints) {
+  // A 40-joint skeleton (more than two 16-line ZIP chunks of joints) over 50 frames: each
+  // joint's row must land on its joint.
+  test::TensorFixture fx(50);
+  for (int extra = 0; extra < 35; ++extra) {
+    core::Joint j;
+    j.name = "Extra" + std::to_string(extra);
+    j.parent = extra == 0 ? 4 : fx.skeleton.num_joints() - 1;
+    j.offset = Eigen::Vector3d(0.01 * extra, 0.05, 0);
+    fx.skeleton.joints.push_back(j);
+  }
+  core::Motion motion = fx.motion;
+  motion.resize(50, fx.skeleton.num_joints());
+  for (int f = 0; f < 50; ++f) {
+    for (int j = 0; j < fx.skeleton.num_joints(); ++j) {
+      motion.translation(f, j) = fx.skeleton.joints[static_cast<size_t>(j)].offset;
+      motion.rotation(f, j) = Eigen::Quaterniond(Eigen::AngleAxisd(0.01 * f + 0.1 * j, Eigen::Vector3d::UnitY()));
+    }
+    motion.translation(f, 0) = Eigen::Vector3d(0.01 * f, 0.9, 0);
+  }
+  fx.motion = motion;
+  fx.poses = core::forward_kinematics(fx.skeleton, fx.motion);
+  ExrOptions options;
+  options.compression = ExrCompression::Zip;
+  auto bytes = encode_motion_tensor(fx.input, options);
+  ASSERT_TRUE(bytes.ok()) << core::format_error(bytes.error());
+  const fs::path dir = test::temp_dir("tensor-many-joints");
+  const std::string path = (dir / "clip.exr").string();
+  ASSERT_TRUE(write_file_atomic(path, bytes.value()).ok());
+  auto t = read_motion_tensor(path);
+  ASSERT_TRUE(t.ok()) << core::format_error(t.error());
+  EXPECT_EQ(t->num_joints, 40);
+  expect_exact(t.value(), fx);
+  fs::remove_all(dir);
+}
+
+// Replaces every occurrence of from by to (same length) in bytes; returns the count.
+int patch(std::string* bytes, const std::string& from, const std::string& to) {
+  EXPECT_EQ(from.size(), to.size());
+  int n = 0;
+  for (size_t at = bytes->find(from); at != std::string::npos; at = bytes->find(from, at + 1)) {
+    bytes->replace(at, to.size(), to);
+    ++n;
+  }
+  return n;
+}
+
+// The bytes of an int attribute footfall:formatVersion = v, as OpenEXR writes them:
+// name, type name, size 4, value (little endian).
+std::string version_attribute(int v) {
+  std::string a = std::string("footfall:formatVersion") + '\0' + "int" + '\0' + std::string("\x04\0\0\0", 4);
+  a += static_cast<char>(v);
+  a += std::string(3, '\0');
+  return a;
+}
+
+TEST(MotionTensor, ReadsVersionOneFilesAsFrameRows) {
+  // A version-1 file is the frame-rows file of today without footfall:layout: made here by
+  // patching the version back to 1 and renaming the layout attribute away (same length, so
+  // every offset stays valid).
+  test::TensorFixture fx(33);
+  TensorInput in = fx.input;
+  in.layout = TensorLayout::FrameRows;
+  ExrOptions options;
+  options.compression = ExrCompression::Zip;
+  auto bytes = encode_motion_tensor(in, options);
+  ASSERT_TRUE(bytes.ok());
+  std::string v1 = bytes.value();
+  ASSERT_EQ(patch(&v1, version_attribute(2), version_attribute(1)), 2);  // both parts
+  ASSERT_EQ(patch(&v1, "footfall:layout", "footfall:Xayout"), 2);
+  const fs::path dir = test::temp_dir("tensor-v1");
+  const std::string path = (dir / "v1.exr").string();
+  ASSERT_TRUE(write_file_atomic(path, v1).ok());
+  auto t = read_motion_tensor(path);
+  ASSERT_TRUE(t.ok()) << core::format_error(t.error());
+  EXPECT_EQ(t->format_version, 1);
+  EXPECT_EQ(t->layout, TensorLayout::FrameRows);
+  EXPECT_EQ(t->string_attributes.count("layout"), 0u);
+  expect_exact(t.value(), fx);
+  fs::remove_all(dir);
+}
+
+TEST(MotionTensor, RefusesAnUnknownLayoutOrVersionWithASyntaxError) {
+  test::TensorFixture fx(20);
+  auto bytes = encode_motion_tensor(fx.input);
+  ASSERT_TRUE(bytes.ok());
+  const fs::path dir = test::temp_dir("tensor-unknown-layout");
+  const std::string path = (dir / "x.exr").string();
+  {
+    std::string b = bytes.value();
+    ASSERT_EQ(patch(&b, "time-rows", "time-cols"), 2);
+    ASSERT_TRUE(write_file_atomic(path, b).ok());
+    auto t = read_motion_tensor(path);
+    ASSERT_FALSE(t.ok());
+    EXPECT_EQ(t.error().code, core::ErrorCode::Syntax);
+    EXPECT_EQ(t.error().file, path);
+    EXPECT_NE(t.error().message.find("footfall:layout 'time-cols' is not a layout this reader knows"),
+              std::string::npos)
+        << t.error().message;
+  }
+  {
+    std::string b = bytes.value();
+    ASSERT_EQ(patch(&b, "footfall:layout", "footfall:Xayout"), 2);  // version 2 without a layout
+    ASSERT_TRUE(write_file_atomic(path, b).ok());
+    auto t = read_motion_tensor(path);
+    ASSERT_FALSE(t.ok());
+    EXPECT_EQ(t.error().code, core::ErrorCode::Syntax);
+    EXPECT_NE(t.error().message.find("lacks footfall:layout"), std::string::npos) << t.error().message;
+  }
+  {
+    std::string b = bytes.value();
+    ASSERT_EQ(patch(&b, version_attribute(2), version_attribute(3)), 2);
+    ASSERT_TRUE(write_file_atomic(path, b).ok());
+    auto t = read_motion_tensor(path);
+    ASSERT_FALSE(t.ok());
+    EXPECT_EQ(t.error().code, core::ErrorCode::Syntax);
+    EXPECT_NE(t.error().message.find("format version 3"), std::string::npos) << t.error().message;
+  }
+  fs::remove_all(dir);
+}
+
 TEST(MotionTensor, RoundTripsPerFrameChannelsByNameWithTheFrameIndex) {
   test::TensorFixture fx(40);
   const fs::path dir = test::temp_dir("tensor-frames");
