@@ -141,7 +141,7 @@ core::Result<std::vector<exr_detail::PartToWrite>> build_parts(const std::string
       if (!in.poses->positions[i].allFinite()) return non_finite(path, "position", f, j);
     }
   }
-  // Frames part: the frame index first, then the caller's channels, one row per frame.
+  // Frames part: the frame index first, then the caller's channels, one record per frame.
   const size_t nc = in.frame_channel_names.size();
   buf->frame_stride = static_cast<int>(nc + 1);
   buf->frame_data.resize(static_cast<size_t>(frames) * (nc + 1));

@@ -1,30 +1,48 @@
-// EXR encoding measurements for docs/formats.md: a 31-joint x 7-channel motion tensor over
-// 18,000 frames (2.5 min at 120 fps), synthetic smooth motion with mocap-like noise.
+// EXR encoding measurements for docs/formats.md.
+//
+// Synthetic (write/, encode/, read/): a 31-joint x 7-channel motion tensor over 18,000
+// frames (2.5 min at 120 fps), smooth motion with mocap-like noise, frame-rows layout.
+// Real (clip/<clip>/...): the tensors of one clip as `footfall run` makes them: the clip
+// loaded as every command loads it (pipeline::load_clip), retargeted (limb-vector) onto 4
+// sampled bodies, global poses by forward kinematics, the pipeline's 12 per-frame channels.
+// Clips: the bundled data/cmu-bvh/16_05.bvh (296 frames, 38 joints) and, when the shared
+// corpus is present ($FOOTFALL_SHARED_DATA, else ../shared/data), cmu-bvh/01_03.bvh
+// (4,511 frames).
+//   clip/<clip>/encode/<layout>/<compression>/<pixel>  encode_motion_tensor of every tensor
+//   clip/<clip>/assemble/<layout>/zip/float           assemble_multipart_exr of those bytes
 //
 //   cmake --preset bench && cmake --build --preset bench -j2
 //   taskset -c 0 build/bench/tests/bench/exr_bench --benchmark_repetitions=5
 //       --benchmark_report_aggregates_only=true   (one line)
 //
 // Counters: MB/s of float32 tensor data (frames x joints x 7 x 4 bytes, whatever the pixel
-// type written), frames/s, and ratio = file bytes / float32 tensor bytes. Counters of the
-// single-threaded runs are per CPU second of the calling thread (robust on a shared
-// machine); the pool:N runs set OpenEXR's global pool to N threads and use wall time.
+// type written), frames/s (frame_targets/s for the clip cases: one frame of one target's
+// tensor), and ratio = file bytes / float32 tensor bytes (bytes: the encoded total).
+// Counters of the single-threaded runs are per CPU second of the calling thread (robust on
+// a shared machine); the pool:N runs set OpenEXR's global pool to N threads and use wall time.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
+#include <memory>
 #include <random>
 #include <string>
 #include <unistd.h>
 
+#include "core/contacts.h"
 #include "core/kinematics.h"
 #include "core/motion.h"
+#include "core/proportions.h"
+#include "core/retarget.h"
 #include "core/rotation.h"
 #include "core/skeleton.h"
+#include "io/exr/exr_multipart.h"
 #include "io/exr/exr_options.h"
 #include "io/exr/motion_tensor.h"
 #include "io/exr/trajectory_image.h"
+#include "pipeline/load_clip.h"
 
 namespace {
 
@@ -118,6 +136,8 @@ struct Data {
                                    static_cast<float>(r.z()), c, 1.0f - c, 0.0f, 1.0f, 1.0f});
     }
     input.string_attributes = {{"source", "synthetic"}, {"sourceSha256", std::string(64, '0')}};
+    // The layout the tables of docs/formats.md section 4 were measured in.
+    input.layout = io::TensorLayout::FrameRows;
   }
 };
 
@@ -276,12 +296,188 @@ void trajectory_short(benchmark::State& state, int frames, bool write, io::ExrCo
   std::filesystem::remove_all(dir);
 }
 
+
+// The tensors of one real clip (see the top of the file).
+constexpr int kClipTargets = 4;
+
+struct ClipTensors {
+  std::string name;
+  struct Target {
+    core::RetargetResult result;
+    core::GlobalPoses poses;
+    io::TensorInput input;
+  };
+  std::vector<Target> targets;  // stable addresses once filled: TensorInput points into them
+  double raw_bytes = 0;         // float32 bytes of every tensor: frames x joints x 7 x 4
+  double frame_targets = 0;     // frames x targets
+
+  explicit ClipTensors(const std::string& path) {
+    name = std::filesystem::path(path).stem().string();
+    auto l = pipeline::load_clip(path);
+    if (!l.ok()) {
+      std::fprintf(stderr, "%s\n", core::format_error(l.error()).c_str());
+      std::abort();
+    }
+    const pipeline::LoadedClip& clip = l.value();
+    const core::FootContacts contacts =
+        core::detect_contacts(clip.poses, clip.clip.motion.frame_time_s, clip.legs, clip.floor.height_m);
+    const std::vector<core::BodyProportions> bodies = core::sample_proportions(7, kClipTargets, core::SamplingSpec{});
+    targets.resize(bodies.size());
+    for (size_t b = 0; b < bodies.size(); ++b) {
+      auto skeleton = core::apply_proportions(clip.clip.skeleton, clip.legs, bodies[b]);
+      if (!skeleton.ok()) std::abort();
+      core::RetargetOptions options;
+      options.method = core::RetargetMethod::LimbVector;
+      auto r = core::retarget(clip.clip, clip.legs, skeleton.value(), options);
+      if (!r.ok()) std::abort();
+      Target& t = targets[b];
+      t.result = std::move(r.value());
+      t.poses = core::forward_kinematics(t.result.skeleton, t.result.motion);
+      io::TensorInput& in = t.input;
+      in.skeleton = &t.result.skeleton;
+      in.motion = &t.result.motion;
+      in.poses = &t.poses;
+      in.fps = t.result.motion.fps();
+      in.scale = t.result.scale;
+      in.footfall_version = "bench";
+      // The pipeline's channels (pipeline/artefacts/tensor_artefact.cpp); the quality flags
+      // are rare, so zero here.
+      in.frame_channel_names = {"root.x",      "root.y",   "root.z",  "contact.left", "contact.right",
+                                "penetration", "floating", "sliding", "drift",        "distorted",
+                                "reachable.left", "reachable.right"};
+      const int frames = t.result.motion.num_frames;
+      for (int f = 0; f < frames; ++f) {
+        const Eigen::Vector3d& root = t.poses.position(f, 0);
+        const auto bit = [](bool v) { return v ? 1.0f : 0.0f; };
+        in.frame_channels.insert(in.frame_channels.end(),
+                                 {static_cast<float>(root.x()), static_cast<float>(root.y()),
+                                  static_cast<float>(root.z()), bit(contacts.foot(f, 0)), bit(contacts.foot(f, 1)),
+                                  0.0f, 0.0f, 0.0f, 0.0f, 0.0f, bit(t.result.reachable(f, core::Side::Left)),
+                                  bit(t.result.reachable(f, core::Side::Right))});
+      }
+      in.string_attributes = {{"source", path}, {"target", "sampled body " + std::to_string(b)},
+                              {"method", "limb-vector"}};
+      raw_bytes += double(frames) * t.result.skeleton.num_joints() * 7 * 4;
+      frame_targets += frames;
+    }
+  }
+};
+
+// The bundled clip always; the long shared-corpus clip when present.
+const std::vector<std::unique_ptr<ClipTensors>>& clips() {
+  static const std::vector<std::unique_ptr<ClipTensors>> all = [] {
+    std::vector<std::unique_ptr<ClipTensors>> v;
+    v.push_back(std::make_unique<ClipTensors>(std::string(FOOTFALL_SOURCE_DIR) + "/data/cmu-bvh/16_05.bvh"));
+    const char* env = std::getenv("FOOTFALL_SHARED_DATA");
+    const std::string shared = std::string(env ? env : FOOTFALL_SHARED_DATA) + "/cmu-bvh/01_03.bvh";
+    if (std::filesystem::exists(shared)) v.push_back(std::make_unique<ClipTensors>(shared));
+    return v;
+  }();
+  return all;
+}
+
+void set_clip_counters(benchmark::State& state, const ClipTensors& clip, size_t bytes) {
+  const double n = static_cast<double>(state.iterations());
+  state.counters["MB/s"] = benchmark::Counter(n * clip.raw_bytes / 1e6, benchmark::Counter::kIsRate);
+  state.counters["frame_targets/s"] = benchmark::Counter(n * clip.frame_targets, benchmark::Counter::kIsRate);
+  state.counters["ratio"] = static_cast<double>(bytes) / clip.raw_bytes;
+  state.counters["bytes"] = static_cast<double>(bytes);
+}
+
+io::ExrOptions clip_options(io::ExrCompression c, io::ExrPixelType p) {
+  io::ExrOptions o;
+  o.compression = c;
+  o.pixel = p;
+  return o;
+}
+
+// encode_motion_tensor of every tensor of the clip, one after the other on this thread.
+void clip_encode(benchmark::State& state, const ClipTensors& clip, io::TensorLayout layout, io::ExrCompression c,
+                 io::ExrPixelType p) {
+  (void)io::set_exr_global_thread_count(0);
+  const io::ExrOptions o = clip_options(c, p);
+  std::vector<io::TensorInput> inputs;
+  for (const auto& t : clip.targets) {
+    inputs.push_back(t.input);
+    inputs.back().layout = layout;
+  }
+  size_t bytes = 0;
+  for (auto _ : state) {
+    bytes = 0;
+    for (const io::TensorInput& in : inputs) {
+      auto r = io::encode_motion_tensor(in, o);
+      if (!r.ok()) {
+        state.SkipWithError(r.error().message.c_str());
+        return;
+      }
+      bytes += r->size();
+      benchmark::DoNotOptimize(r->data());
+    }
+  }
+  set_clip_counters(state, clip, bytes);
+}
+
+// assemble_multipart_exr of the clip's encoded tensors (encoded once, outside the loop).
+void clip_assemble(benchmark::State& state, const ClipTensors& clip, io::TensorLayout layout, io::ExrCompression c) {
+  (void)io::set_exr_global_thread_count(0);
+  const io::ExrOptions o = clip_options(c, io::ExrPixelType::Float);
+  std::vector<std::string> encoded;
+  std::vector<io::NamedExr> items;
+  for (size_t i = 0; i < clip.targets.size(); ++i) {
+    io::TensorInput in = clip.targets[i].input;
+    in.layout = layout;
+    auto r = io::encode_motion_tensor(in, o);
+    if (!r.ok()) {
+      state.SkipWithError(r.error().message.c_str());
+      return;
+    }
+    encoded.push_back(std::move(r.value()));
+  }
+  for (size_t i = 0; i < encoded.size(); ++i) items.push_back({"body-" + std::to_string(i) + "/limb-vector", encoded[i]});
+  size_t bytes = 0;
+  for (auto _ : state) {
+    auto r = io::assemble_multipart_exr(items);
+    if (!r.ok()) {
+      state.SkipWithError(r.error().message.c_str());
+      return;
+    }
+    bytes = r->size();
+    benchmark::DoNotOptimize(r->data());
+  }
+  set_clip_counters(state, clip, bytes);
+}
+
+void register_clip_benchmarks() {
+  using io::ExrCompression;
+  for (const auto& clip : clips()) {
+    for (io::TensorLayout layout : {io::TensorLayout::TimeRows, io::TensorLayout::FrameRows}) {
+      const std::string l(io::tensor_layout_name(layout));
+      for (io::ExrPixelType p : {io::ExrPixelType::Float, io::ExrPixelType::Half}) {
+        for (ExrCompression c : {ExrCompression::None, ExrCompression::Zips, ExrCompression::Zip, ExrCompression::Piz}) {
+          const std::string name = "clip/" + clip->name + "/encode/" + l + "/" + std::string(io::exr_compression_name(c)) +
+                                   "/" + (p == io::ExrPixelType::Float ? "float" : "half");
+          const ClipTensors* x = clip.get();
+          benchmark::RegisterBenchmark(name.c_str(), [x, layout, c, p](benchmark::State& s) {
+            clip_encode(s, *x, layout, c, p);
+          })->Unit(benchmark::kMillisecond)->MinTime(0.3);
+        }
+      }
+      const std::string name = "clip/" + clip->name + "/assemble/" + l + "/zip/float";
+      const ClipTensors* x = clip.get();
+      benchmark::RegisterBenchmark(name.c_str(), [x, layout](benchmark::State& s) {
+        clip_assemble(s, *x, layout, ExrCompression::Zip);
+      })->Unit(benchmark::kMillisecond)->MinTime(0.3);
+    }
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   using io::ExrCompression;
   using io::ExrPixelType;
   benchmark::Initialize(&argc, argv);
+  register_clip_benchmarks();
   const ExrCompression all[] = {ExrCompression::None, ExrCompression::Rle, ExrCompression::Zips,
                                 ExrCompression::Zip, ExrCompression::Piz};
   const auto temp_file = io::ExrWriteVia::TempFile;

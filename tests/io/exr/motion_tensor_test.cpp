@@ -223,36 +223,21 @@ TEST(MotionTensor, RefusesAnUnknownLayoutOrVersionWithASyntaxError) {
   ASSERT_TRUE(bytes.ok());
   const fs::path dir = test::temp_dir("tensor-unknown-layout");
   const std::string path = (dir / "x.exr").string();
-  {
+  // The file with every `from` (one per part) replaced by `to` must be refused with a Syntax
+  // error naming the file and containing `needle`.
+  const auto expect_refused = [&](const std::string& from, const std::string& to, const std::string& needle) {
     std::string b = bytes.value();
-    ASSERT_EQ(patch(&b, "time-rows", "time-cols"), 2);
+    ASSERT_EQ(patch(&b, from, to), 2);
     ASSERT_TRUE(write_file_atomic(path, b).ok());
     auto t = read_motion_tensor(path);
-    ASSERT_FALSE(t.ok());
+    ASSERT_FALSE(t.ok()) << needle;
     EXPECT_EQ(t.error().code, core::ErrorCode::Syntax);
     EXPECT_EQ(t.error().file, path);
-    EXPECT_NE(t.error().message.find("footfall:layout 'time-cols' is not a layout this reader knows"),
-              std::string::npos)
-        << t.error().message;
-  }
-  {
-    std::string b = bytes.value();
-    ASSERT_EQ(patch(&b, "footfall:layout", "footfall:Xayout"), 2);  // version 2 without a layout
-    ASSERT_TRUE(write_file_atomic(path, b).ok());
-    auto t = read_motion_tensor(path);
-    ASSERT_FALSE(t.ok());
-    EXPECT_EQ(t.error().code, core::ErrorCode::Syntax);
-    EXPECT_NE(t.error().message.find("lacks footfall:layout"), std::string::npos) << t.error().message;
-  }
-  {
-    std::string b = bytes.value();
-    ASSERT_EQ(patch(&b, version_attribute(2), version_attribute(3)), 2);
-    ASSERT_TRUE(write_file_atomic(path, b).ok());
-    auto t = read_motion_tensor(path);
-    ASSERT_FALSE(t.ok());
-    EXPECT_EQ(t.error().code, core::ErrorCode::Syntax);
-    EXPECT_NE(t.error().message.find("format version 3"), std::string::npos) << t.error().message;
-  }
+    EXPECT_NE(t.error().message.find(needle), std::string::npos) << t.error().message;
+  };
+  expect_refused("time-rows", "time-cols", "footfall:layout 'time-cols' is not a layout this reader knows");
+  expect_refused("footfall:layout", "footfall:Xayout", "lacks footfall:layout");  // version 2 without it
+  expect_refused(version_attribute(2), version_attribute(3), "format version 3");
   fs::remove_all(dir);
 }
 
