@@ -35,11 +35,11 @@ struct NamedExr {
 };
 
 // The assembled file's bytes, parts in input order (each input's parts in its own order).
-// Errors (the message names the prefix; file is empty): InvalidArgument for no inputs, an
-// empty, non-printable or repeated prefix, or two parts that would get the same name; Io
-// when an input is not a readable OpenEXR file, has a deep part, or its shared attributes
-// disagree with the others'. Never throws. Deterministic: the same inputs give the same
-// bytes.
+// Errors (file is empty; the message names the prefix of the input at fault):
+// InvalidArgument for no inputs, an empty, non-printable or repeated prefix, or two parts
+// that would get the same name; Io when an input is not a readable OpenEXR file or has a
+// deep part, or when the inputs' shared attributes disagree (OpenEXR's message). Never
+// throws. Deterministic: the same inputs give the same bytes.
 core::Result<std::string> assemble_multipart_exr(std::span<const NamedExr> parts);
 
 // assemble_multipart_exr, written to path via a temporary name in the same folder and a
