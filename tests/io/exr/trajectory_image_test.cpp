@@ -1,9 +1,13 @@
 #include "io/exr/trajectory_image.h"
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
+#include <limits>
+#include <sstream>
 
 #include "core/rotation.h"
+#include "io/exr/trajectory_panels.h"
 #include "io/file_bytes.h"
 #include "tests/io/exr/exr_test_support.h"
 #include "tests/test_support.h"
@@ -61,6 +65,7 @@ TrajectoryInput synthetic_walk(int frames, double heading_rad) {
     }
   }
   in.title = "SYNTHETIC WALK - SCALE 0.6";
+  in.frame_time_s = 1.0 / fps;
   return in;
 }
 
@@ -97,75 +102,183 @@ TEST(TrajectoryImage, MainTravelDirectionIsThePrincipalAxisSignedAlongTheMotion)
   EXPECT_EQ(main_travel_direction({}), Eigen::Vector2d(1, 0));
 }
 
+using trajectory_detail::Rect;
+using trajectory_detail::TrajectoryLayout;
+
+// Counts the pixels of rect that pass pred.
+template <typename Pred>
+int count_in(const RgbImage& img, const Rect& r, Pred pred) {
+  int n = 0;
+  for (int y = r.y0; y < r.y1; ++y) {
+    for (int x = r.x0; x < r.x1; ++x) n += pred(pixel(img, x, y));
+  }
+  return n;
+}
+
+// Every drawing area: the two height plots, the three strips, the top view.
+std::vector<Rect> drawing_areas(const TrajectoryLayout& l) {
+  return {l.height_plot[0], l.height_plot[1], l.contact_strip[0], l.contact_strip[1], l.distorted_strip, l.top_plot};
+}
+
 TEST(TrajectoryImage, DrawsBothCurvesContactsAndDistortionsOnADarkBackground) {
   const TrajectoryInput in = synthetic_walk(480, core::deg_to_rad(30.0));
   auto img = render_trajectory_image(in);
   ASSERT_TRUE(img.ok()) << core::format_error(img.error());
-  ASSERT_EQ(img->width, 1024);
-  ASSERT_EQ(img->height, 512);
+  ASSERT_EQ(img->width, 800);
+  ASSERT_EQ(img->height, 480);
+  const TrajectoryLayout layout = trajectory_detail::trajectory_layout(in, {});
   // Corner: dark background.
   EXPECT_LT(pixel(*img, 2, 2).maxCoeff(), 0.02f);
-  // Count pixels near each drawing colour (linear values of the sRGB palette).
-  int blue = 0, orange = 0, green = 0, red = 0;
-  for (int y = 44; y < 472; ++y) {
-    for (int x = 0; x < img->width; ++x) {
-      const Eigen::Vector3f p = pixel(*img, x, y);
-      blue += is_blue(p);
-      orange += is_orange(p);
-      green += is_green(p);
-      red += is_red(p);
-    }
+  // Each curve colour in each height plot and in the top view.
+  for (const Rect& r : {layout.height_plot[0], layout.top_plot}) {
+    EXPECT_GT(count_in(*img, r, is_blue), 300);
+    EXPECT_GT(count_in(*img, r, is_orange), 300);
   }
-  EXPECT_GT(blue, 500);
-  EXPECT_GT(orange, 500);
-  EXPECT_GT(green, 200);
-  EXPECT_GT(red, 50);
-  // Without contacts and distortions, no green or red is drawn in the plots.
+  EXPECT_GT(count_in(*img, layout.contact_strip[0], is_green), 500);
+  EXPECT_GT(count_in(*img, layout.contact_strip[1], is_green), 500);
+  EXPECT_GT(count_in(*img, layout.top_plot, is_green), 20) << "stance dots";
+  EXPECT_GT(count_in(*img, layout.distorted_strip, is_red), 20);
+  EXPECT_GT(count_in(*img, layout.top_plot, is_red), 20) << "the distorted part of the path";
+  // Without contacts and distortions, no green or red is drawn in any drawing area.
   TrajectoryInput plain = in;
   plain.contact = {};
   plain.distorted = {};
   auto img2 = render_trajectory_image(plain);
   ASSERT_TRUE(img2.ok());
-  int green2 = 0, red2 = 0;
-  for (int y = 44; y < 472; ++y) {
-    for (int x = 0; x < img2->width; ++x) {
-      const Eigen::Vector3f p = pixel(*img2, x, y);
-      green2 += is_green(p);
-      red2 += is_red(p);
-    }
+  for (const Rect& r : drawing_areas(layout)) {
+    EXPECT_EQ(count_in(*img2, r, is_green), 0);
+    EXPECT_EQ(count_in(*img2, r, is_red), 0);
   }
-  EXPECT_EQ(green2, 0);
-  EXPECT_EQ(red2, 0);
 }
 
-TEST(TrajectoryImage, SideViewHasTheGroundLineBelowTheHeels) {
-  const TrajectoryInput in = synthetic_walk(240, 0.0);
+// The ground colour (sRGB 0.66, 0.58, 0.40, linearised).
+bool is_ground(const Eigen::Vector3f& p) { return p.x() > 0.3f && p.x() < 0.45f && p.z() > 0.1f && p.z() < 0.18f; }
+
+// The row of rect with the most pixels passing pred in columns [x0, x1).
+template <typename Pred>
+int best_row(const RgbImage& img, const Rect& r, int x0, int x1, Pred pred, int* count = nullptr) {
+  int best = -1, best_count = 0;
+  for (int y = r.y0; y < r.y1; ++y) {
+    int c = 0;
+    for (int x = x0; x < x1; ++x) c += pred(pixel(img, x, y));
+    if (c > best_count) {
+      best_count = c;
+      best = y;
+    }
+  }
+  if (count) *count = best_count;
+  return best;
+}
+
+// Both feet standing still with the heel at 0.30 m and the toe at 0.10 m above a ground at
+// world y = 0.5 (world y 0.8 and 0.6).
+TrajectoryInput standing(int frames) {
+  TrajectoryInput in;
+  for (int f = 0; f < frames; ++f) {
+    in.root_m.emplace_back(0.001 * f, 1.4, 0.0);
+    for (int s = 0; s < 2; ++s) {
+      const double side = s == 0 ? 0.1 : -0.1;
+      for (auto* t : {&in.source[s], &in.retargeted[s]}) {
+        t->heel_m.emplace_back(0.001 * f, 0.8, side);
+        t->toe_m.emplace_back(0.001 * f + 0.15, 0.6, side);
+      }
+    }
+  }
+  in.ground_y_m = 0.5;
+  in.frame_time_s = 1.0 / 120.0;
+  return in;
+}
+
+TEST(TrajectoryImage, HeightsAboveTheGroundLandOnTheirRows) {
+  const TrajectoryInput in = standing(600);
   auto img = render_trajectory_image(in);
-  ASSERT_TRUE(img.ok());
-  // The ground colour (sRGB 0.66, 0.58, 0.40) appears as a horizontal line in the side plot.
-  int best_row = -1, best_count = 0;
-  for (int y = 44; y < 472; ++y) {
-    int count = 0;
-    for (int x = 44; x < 500; ++x) {
-      const Eigen::Vector3f p = pixel(*img, x, y);
-      if (p.x() > 0.3f && p.x() < 0.45f && p.z() > 0.1f && p.z() < 0.18f) ++count;
-    }
-    if (count > best_count) {
-      best_count = count;
-      best_row = y;
-    }
+  ASSERT_TRUE(img.ok()) << core::format_error(img.error());
+  const TrajectoryLayout layout = trajectory_detail::trajectory_layout(in, {});
+  for (int foot = 0; foot < 2; ++foot) {
+    const Rect& r = layout.height_plot[foot];
+    // Columns away from the grid lines' labels: the middle half.
+    const int x0 = r.x0 + r.width() / 4, x1 = r.x1 - r.width() / 4;
+    int ground_count = 0;
+    const int ground = best_row(*img, r, x0, x1, is_ground, &ground_count);
+    ASSERT_GT(ground_count, r.width() / 3) << "no ground line in plot " << foot;
+    EXPECT_NEAR(ground, layout.row_of_height(foot, 0.0), 1.0);
+    // The result's heel line (orange on the left, yellow on the right: both red-dominant)
+    // is brightest on the row of 0.30 m, the toe's on the row of 0.10 m.
+    auto result_colour = [](const Eigen::Vector3f& p) { return p.x() > 0.6f && p.z() < 0.3f * p.x(); };
+    const int heel = best_row(*img, r, x0, x1, result_colour);
+    EXPECT_NEAR(heel + 0.5, layout.row_of_height(foot, 0.30), 1.0);
+    // Independently of the layout's numbers: the heel is 3x as far above the ground as the
+    // toe, in rows too.
+    // The toe's line is thinner and lighter: red-dominant, between the heel and the ground.
+    Rect below_heel = r;
+    below_heel.y0 = heel + 3;
+    below_heel.y1 = ground - 3;
+    const int toe = best_row(*img, below_heel, x0, x1,
+                             [](const Eigen::Vector3f& p) { return p.x() > 0.15f && p.x() > 1.5f * p.z(); });
+    EXPECT_NEAR(toe + 0.5, layout.row_of_height(foot, 0.10), 1.0);
+    EXPECT_NEAR((ground - heel) / static_cast<double>(ground - toe), 3.0, 0.15) << heel << " " << toe << " " << ground;
   }
-  EXPECT_GT(best_count, 300) << "no ground line";
-  // Heel pixels (blue/orange) lie above it (smaller y) in the side plot.
-  int below = 0, above = 0;
-  for (int y = 44; y < 472; ++y) {
-    for (int x = 44; x < 500; ++x) {
-      const Eigen::Vector3f p = pixel(*img, x, y);
-      if (is_blue(p)) (y < best_row - 1 ? above : below)++;
+}
+
+// The columns of strip r whose middle pixel passes pred.
+template <typename Pred>
+std::vector<bool> columns_where(const RgbImage& img, const Rect& r, Pred pred) {
+  std::vector<bool> out;
+  for (int x = r.x0; x < r.x1; ++x) out.push_back(pred(pixel(img, x, (r.y0 + r.y1) / 2)));
+  return out;
+}
+
+TEST(TrajectoryImage, ContactStripIsGreenOverThePlantedHalfOnly) {
+  // Longer and shorter than the plot is wide: many frames per column, and many columns per frame.
+  for (int frames : {4500, 301}) {
+    TrajectoryInput in = standing(frames);
+    in.contact[0].assign(static_cast<size_t>(frames), false);
+    for (int f = 0; f < frames / 2; ++f) in.contact[0][static_cast<size_t>(f)] = true;
+    auto img = render_trajectory_image(in);
+    ASSERT_TRUE(img.ok());
+    const TrajectoryLayout layout = trajectory_detail::trajectory_layout(in, {});
+    const std::vector<bool> green = columns_where(*img, layout.contact_strip[0], is_green);
+    const int cols = static_cast<int>(green.size());
+    // Frame frames / 2 starts at column (frames / 2) * cols / frames.
+    const double edge = (frames / 2) * static_cast<double>(cols) / frames;
+    for (int c = 0; c < cols; ++c) {
+      if (c + 1 < edge) {
+        EXPECT_TRUE(green[static_cast<size_t>(c)]) << frames << " frames, column " << c;
+      }
+      if (c > edge + 1) {
+        EXPECT_FALSE(green[static_cast<size_t>(c)]) << frames << " frames, column " << c;
+      }
     }
+    // The right foot has no contacts: no green in its strip.
+    EXPECT_EQ(count_in(*img, layout.contact_strip[1], is_green), 0);
   }
-  EXPECT_GT(above, 100);
-  EXPECT_EQ(below, 0);
+}
+
+TEST(TrajectoryImage, DistortedStripIsRedOverTheDistortedFramesColumnsOnly) {
+  for (int frames : {4500, 301}) {
+    TrajectoryInput in = standing(frames);
+    in.distorted.assign(static_cast<size_t>(frames), false);
+    const int a = frames * 3 / 10, b = frames * 4 / 10;  // distorted frames [a, b)
+    for (int f = a; f < b; ++f) in.distorted[static_cast<size_t>(f)] = true;
+    in.distorted[static_cast<size_t>(frames - 1)] = true;  // a single frame is visible too
+    auto img = render_trajectory_image(in);
+    ASSERT_TRUE(img.ok());
+    const TrajectoryLayout layout = trajectory_detail::trajectory_layout(in, {});
+    const std::vector<bool> red = columns_where(*img, layout.distorted_strip, is_red);
+    const int cols = static_cast<int>(red.size());
+    const double ca = a * static_cast<double>(cols) / frames, cb = b * static_cast<double>(cols) / frames;
+    for (int c = 0; c < cols; ++c) {
+      const bool inside = c >= ca && c + 1 <= cb;
+      const bool outside = c + 1 < ca || (c > cb && c + 1 < cols - std::max(1.0, cols / static_cast<double>(frames)));
+      if (inside) {
+        EXPECT_TRUE(red[static_cast<size_t>(c)]) << frames << " frames, column " << c;
+      }
+      if (outside) {
+        EXPECT_FALSE(red[static_cast<size_t>(c)]) << frames << " frames, column " << c;
+      }
+    }
+    EXPECT_TRUE(red.back()) << frames << " frames: the last frame's column";
+  }
 }
 
 TEST(TrajectoryImage, RejectsMismatchedArraysAndNonFinitePoints) {
@@ -182,12 +295,26 @@ TEST(TrajectoryImage, RejectsMismatchedArraysAndNonFinitePoints) {
   TrajectoryImageOptions small;
   small.width = 100;
   EXPECT_EQ(render_trajectory_image(in, small).error().code, core::ErrorCode::InvalidArgument);
+  TrajectoryImageOptions low;
+  low.height = 199;
+  EXPECT_EQ(render_trajectory_image(in, low).error().code, core::ErrorCode::InvalidArgument);
   TrajectoryImageOptions smallest;
   smallest.width = 256;
-  smallest.height = 160;
+  smallest.height = 200;
   auto tiny = render_trajectory_image(in, smallest);
   ASSERT_TRUE(tiny.ok());
-  EXPECT_EQ(tiny->rgb.size(), 256u * 160u * 3u);
+  EXPECT_EQ(tiny->rgb.size(), 256u * 200u * 3u);
+  TrajectoryInput e = in;
+  e.frame_time_s = -0.01;
+  EXPECT_EQ(render_trajectory_image(e).error().code, core::ErrorCode::InvalidArgument);
+  e.frame_time_s = std::nan("");
+  EXPECT_EQ(encode_trajectory_image(e).error().code, core::ErrorCode::InvalidArgument);
+  TrajectoryInput g = in;
+  g.ground_y_m = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(render_trajectory_image(g).error().code, core::ErrorCode::InvalidArgument);
+  TrajectoryInput unknown_rate = in;
+  unknown_rate.frame_time_s = 0.0;  // allowed: the axis counts frames
+  EXPECT_TRUE(render_trajectory_image(unknown_rate).ok());
   TrajectoryInput d = in;
   d.source[0].toe_m.clear();  // no toe: allowed
   EXPECT_TRUE(render_trajectory_image(d).ok());
@@ -222,12 +349,68 @@ TEST(TrajectoryImage, WritesAnExrThatOiiotoolConvertsToPng) {
   EXPECT_EQ(png_bytes->substr(1, 3), "PNG");
   // oiiotool reports the size and channels of what it wrote.
   const std::string info = test::run_command("/usr/bin/oiiotool --info '" + png + "' 2>&1", &status);
-  EXPECT_NE(info.find("1024 x  512, 3 channel"), std::string::npos) << info;
+  EXPECT_NE(info.find("800 x  480, 3 channel"), std::string::npos) << info;
   // The PNG is sRGB-encoded: its background is the designed sRGB value (0.07 = 18/255),
   // not the linear value stored in the EXR (0.006 = 2/255).
   const std::string corner = test::run_command(
       "/usr/bin/oiiotool '" + png + "' --cut 1x1+2+2 --printstats 2>&1 | grep -i 'stats Avg'", &status);
   EXPECT_NE(corner.find("Stats Avg: 0.0705"), std::string::npos) << corner;
+  fs::remove_all(dir);
+}
+
+// The in-memory encoding is the file write_trajectory_image writes, byte for byte, and
+// OpenImageIO (not our code) reads it: size, type, attributes, and the strips' colours where
+// the input puts them.
+TEST(TrajectoryImage, EncodedBytesAreTheWrittenFileAndOpenImageIoReadsTheStrips) {
+  TrajectoryInput in = standing(900);
+  in.title = "STANDING";
+  in.contact[1].assign(900, false);
+  for (int f = 450; f < 900; ++f) in.contact[1][static_cast<size_t>(f)] = true;  // right foot: second half
+  auto bytes = encode_trajectory_image(in);
+  ASSERT_TRUE(bytes.ok()) << core::format_error(bytes.error());
+  const fs::path dir = test::temp_dir("trajectory-encode");
+  const std::string path = (dir / "standing.exr").string();
+  ASSERT_TRUE(write_trajectory_image(path, in).ok());
+  auto file = read_file_bytes(path);
+  ASSERT_TRUE(file.ok());
+  EXPECT_TRUE(file.value() == bytes.value()) << "encode and write differ";
+  TrajectoryImageOptions memory;
+  memory.write_via = ExrWriteVia::Memory;
+  ASSERT_TRUE(write_trajectory_image(path, in, memory).ok());
+  EXPECT_TRUE(read_file_bytes(path).value() == bytes.value()) << "the memory write path differs";
+  if (!test::executable_exists("/usr/bin/oiiotool")) GTEST_SKIP() << "oiiotool is absent (openimageio-tools)";
+  int status = 0;
+  const std::string info = test::run_command("/usr/bin/oiiotool --info -v '" + path + "' 2>&1", &status);
+  ASSERT_EQ(status, 0) << info;
+  EXPECT_NE(info.find("800 x  480, 3 channel, half openexr"), std::string::npos) << info;
+  EXPECT_NE(info.find("footfall:kind: \"trajectoryImage\""), std::string::npos) << info;
+  EXPECT_NE(info.find("footfall:title: \"STANDING\""), std::string::npos) << info;
+  const TrajectoryLayout layout = trajectory_detail::trajectory_layout(in, {});
+  // Mean linear RGB of one pixel, as OpenImageIO reads it.
+  auto read_pixel = [&](int x, int y) {
+    const std::string out = test::run_command("/usr/bin/oiiotool '" + path + "' --cut 1x1+" + std::to_string(x) + "+" +
+                                                  std::to_string(y) + " --printstats 2>&1 | grep -i 'stats Avg'",
+                                              &status);
+    Eigen::Vector3f p(-1, -1, -1);
+    const size_t colon = out.find(':');
+    if (colon != std::string::npos) {
+      std::istringstream ls(out.substr(colon + 1));
+      ls >> p.x() >> p.y() >> p.z();
+    }
+    return p;
+  };
+  const Rect& left = layout.contact_strip[0];
+  const Rect& right = layout.contact_strip[1];
+  const int mid_y = (right.y0 + right.y1) / 2;
+  const int quarter = right.x0 + right.width() / 4, three_quarters = right.x0 + 3 * right.width() / 4;
+  EXPECT_FALSE(is_green(read_pixel(quarter, mid_y))) << read_pixel(quarter, mid_y).transpose();
+  EXPECT_TRUE(is_green(read_pixel(three_quarters, mid_y))) << read_pixel(three_quarters, mid_y).transpose();
+  EXPECT_FALSE(is_green(read_pixel(three_quarters, (left.y0 + left.y1) / 2)));
+  // The green is the palette's: sRGB (0.35, 0.95, 0.45) linearised, to half precision.
+  const Eigen::Vector3f g = read_pixel(three_quarters, mid_y);
+  EXPECT_NEAR(g.x(), 0.1005f, 2e-3f);
+  EXPECT_NEAR(g.y(), 0.8900f, 2e-3f);
+  EXPECT_NEAR(g.z(), 0.1706f, 2e-3f);
   fs::remove_all(dir);
 }
 
