@@ -15,6 +15,7 @@
 #pragma once
 
 #include <array>
+#include <vector>
 
 #include "core/kinematics.h"
 #include "core/leg_chain.h"
@@ -42,6 +43,14 @@ struct FloorEstimate {
 // the estimate approaches the minimum.
 FloorEstimate estimate_floor(const Skeleton& skeleton, const GlobalPoses& poses, const LegChains& legs,
                              const FloorOptions& options = {});
+
+// The same from tracks of the foot points only (forward_kinematics_tracks or gather_tracks of
+// floor_points(legs)), without a whole clip's poses: bit for bit the estimate of the poses
+// the tracks come from. Precondition: tracks has a slot for every floor point (asserted).
+FloorEstimate estimate_floor(const JointTracks& tracks, const LegChains& legs, const FloorOptions& options = {});
+
+// The foot points the estimate reads: each leg's ankle, toe and toe tip, where present, distinct.
+std::vector<int> floor_points(const LegChains& legs);
 
 // estimate_floor(...).height_m with the default options.
 double estimate_floor_height_m(const Skeleton& skeleton, const GlobalPoses& poses, const LegChains& legs);

@@ -63,6 +63,28 @@ TEST(EstimateFloor, ReportsEachSidesLowestToeTip) {
   EXPECT_NEAR(e.height_m, e.toe_tip_low_m[0], 1e-3);  // the estimate follows the lower foot point
 }
 
+TEST(EstimateFloor, FromFootTracksIsTheEstimateFromThePoses) {
+  Clip clip = standing_clip(0.1, 150);
+  auto legs = find_leg_chains(clip.skeleton);
+  ASSERT_TRUE(legs.ok());
+  const int tip = legs->left().toe_tip;
+  for (int f = 0; f < clip.motion.num_frames; ++f) clip.motion.translation(f, tip).y() -= 0.001 * (f % 7);
+  const GlobalPoses g = forward_kinematics(clip.skeleton, clip.motion);
+  JointTracks tracks;
+  forward_kinematics_tracks(clip.skeleton, clip.motion, floor_points(*legs), &tracks);
+  for (double p : {0.0, 0.02, 0.5}) {
+    const FloorEstimate a = estimate_floor(clip.skeleton, g, *legs, {.percentile = p});
+    const FloorEstimate b = estimate_floor(tracks, *legs, {.percentile = p});
+    EXPECT_EQ(b.frames, a.frames);
+    EXPECT_EQ(b.height_m, a.height_m);
+    EXPECT_EQ(b.minimum_m, a.minimum_m);
+    EXPECT_EQ(b.ankle_low_m, a.ankle_low_m);
+    EXPECT_EQ(b.toe_tip_low_m, a.toe_tip_low_m);
+  }
+  // Each leg's ankle, toe and toe tip, once each.
+  EXPECT_EQ(floor_points(*legs).size(), 6u);
+}
+
 TEST(EstimateFloor, GivesZerosForAClipWithoutFrames) {
   const Clip clip = standing_clip(0.3, 0);
   auto legs = find_leg_chains(clip.skeleton);
