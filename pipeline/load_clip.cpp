@@ -1,6 +1,8 @@
 #include "pipeline/load_clip.h"
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -40,16 +42,21 @@ std::string frame_label(const LoadedClip& clip, int frame, bool resampled) {
                    : fmt::format("frame {}", frame + 1 + clip.clip.info.trimmed_leading_frames);
 }
 
-core::Status check_positions(const LoadedClip& lc, const std::string& path, bool resampled) {
-  if (const auto fault = find_implausible_position(lc.poses)) {
-    const Eigen::Vector3d& p = fault->position;
-    return core::make_error(core::ErrorCode::ValueRange, path, 0, 0,
-                            fmt::format("{}: joint '{}' is at ({:.6g}, {:.6g}, {:.6g}) m with {}, beyond the "
-                                        "1e6 m any capture plausibly spans: check the unit",
-                                        frame_label(lc, fault->frame, resampled),
-                                        lc.clip.skeleton.joints[static_cast<size_t>(fault->joint)].name, p.x(),
-                                        p.y(), p.z(), unit_text(lc.normalise.unit)));
-  }
+namespace {
+
+// check_positions' error for a fault found in the clip's poses.
+core::Error position_error(const LoadedClip& lc, const std::string& path, const PositionFault& fault, bool resampled) {
+  const Eigen::Vector3d& p = fault.position;
+  return core::make_error(core::ErrorCode::ValueRange, path, 0, 0,
+                          fmt::format("{}: joint '{}' is at ({:.6g}, {:.6g}, {:.6g}) m with {}, beyond the "
+                                      "1e6 m any capture plausibly spans: check the unit",
+                                      frame_label(lc, fault.frame, resampled),
+                                      lc.clip.skeleton.joints[static_cast<size_t>(fault.joint)].name, p.x(), p.y(),
+                                      p.z(), unit_text(lc.normalise.unit)));
+}
+
+// check_positions' second half: the legs' length.
+core::Status check_leg_length(const LoadedClip& lc, const std::string& path) {
   const double leg_m = core::mean_leg_length(lc.clip.skeleton, lc.legs);
   if (!(leg_m >= 1.0 / core::kMaxAbsValue)) {
     return core::make_error(core::ErrorCode::ValueRange, path, 0, 0,
@@ -60,14 +67,15 @@ core::Status check_positions(const LoadedClip& lc, const std::string& path, bool
   return core::Ok{};
 }
 
-core::Result<LoadedClip> load_clip(const std::string& path, const LoadOptions& options) {
+// load_clip up to the normalised clip: all but forward kinematics, the range check and the floor.
+core::Result<LoadedClip> load_normalised(const std::string& path, const LoadOptions& options, bool with_sha256) {
   auto bytes = io::read_file_bytes(path);
   if (!bytes.ok()) return bytes.error();
   auto raw = io::parse_clip(*bytes, path, options.skeleton_path);
   if (!raw.ok()) return raw.error();
 
   LoadedClip out;
-  out.sha256 = io::sha256_hex(*bytes);
+  if (with_sha256) out.sha256 = io::sha256_hex(*bytes);
   out.bytes = bytes->size();
   out.declared_frames = raw->declared_frames;
 
@@ -112,10 +120,59 @@ core::Result<LoadedClip> load_clip(const std::string& path, const LoadOptions& o
   auto report = core::normalise(out.clip, out.legs, options.normalise, raw->stated_unit_m, raw->stated_up);
   if (!report.ok()) return with_file(report.error(), path);
   out.normalise = *report;
+  return out;
+}
 
-  core::forward_kinematics(out.clip.skeleton, out.clip.motion, &out.poses);
-  if (auto in_range = check_positions(out, path); !in_range.ok()) return in_range.error();
-  out.floor = core::estimate_floor(out.clip.skeleton, out.poses, out.legs);
+}  // namespace
+
+core::Status check_positions(const LoadedClip& lc, const std::string& path, bool resampled) {
+  if (const auto fault = find_implausible_position(lc.poses)) return position_error(lc, path, *fault, resampled);
+  return check_leg_length(lc, path);
+}
+
+core::Result<LoadedClip> load_clip(const std::string& path, const LoadOptions& options) {
+  auto out = load_normalised(path, options, /*with_sha256=*/true);
+  if (!out.ok()) return out;
+  core::forward_kinematics(out->clip.skeleton, out->clip.motion, &out->poses);
+  if (auto in_range = check_positions(*out, path); !in_range.ok()) return in_range.error();
+  out->floor = core::estimate_floor(out->clip.skeleton, out->poses, out->legs);
+  return out;
+}
+
+core::Result<LoadedClip> load_clip_report(const std::string& path, const LoadOptions& options, bool with_sha256) {
+  auto out = load_normalised(path, options, with_sha256);
+  if (!out.ok()) return out;
+  const core::Skeleton& skeleton = out->clip.skeleton;
+  const core::Motion& motion = out->clip.motion;
+  // Forward kinematics a block of frames at a time into one reused buffer: the range check
+  // reads every joint of a block, the floor keeps only its points' tracks.
+  constexpr int kBlock = 64;
+  core::GlobalPoses block;
+  block.num_joints = skeleton.num_joints();
+  block.positions.resize(static_cast<size_t>(kBlock) * static_cast<size_t>(block.num_joints));
+  block.rotations.resize(block.positions.size());
+  const std::vector<int> points = core::floor_points(out->legs);
+  core::JointTracks feet, part;
+  feet.joints = core::track_joints(points, block.num_joints);
+  feet.num_frames = motion.num_frames;
+  feet.positions.reserve(static_cast<size_t>(motion.num_frames) * feet.joints.size());
+  feet.rotations.reserve(feet.positions.capacity());
+  for (int first = 0; first < motion.num_frames; first += kBlock) {
+    block.num_frames = std::min(kBlock, motion.num_frames - first);
+    for (int f = 0; f < block.num_frames; ++f) {
+      core::forward_kinematics_frame(skeleton, motion, first + f, block.positions.data() + block.index(f, 0),
+                                     block.rotations.data() + block.index(f, 0));
+    }
+    if (auto fault = find_implausible_position(block)) {
+      fault->frame += first;
+      return position_error(*out, path, *fault, /*resampled=*/false);
+    }
+    core::gather_tracks(block, points, &part);
+    feet.positions.insert(feet.positions.end(), part.positions.begin(), part.positions.end());
+    feet.rotations.insert(feet.rotations.end(), part.rotations.begin(), part.rotations.end());
+  }
+  if (auto legs = check_leg_length(*out, path); !legs.ok()) return legs.error();
+  out->floor = core::estimate_floor(feet, out->legs);
   return out;
 }
 

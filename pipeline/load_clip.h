@@ -54,6 +54,13 @@ struct LoadedClip {
 // check_positions.
 core::Result<LoadedClip> load_clip(const std::string& path, const LoadOptions& options = {});
 
+// What `inspect` reports, without the clip's poses: load_clip's result with `poses` left
+// empty (and `sha256` too unless with_sha256), through the same steps with the same checks
+// and errors. The range check and the floor read forward kinematics a block of frames at a
+// time instead of the whole clip's, so floor is bit for bit load_clip's.
+core::Result<LoadedClip> load_clip_report(const std::string& path, const LoadOptions& options,
+                                          bool with_sha256);
+
 // The range check load_clip ends with, for callers that change the motion afterwards (the
 // run's resampling): every global joint position in clip.poses is finite and within
 // core::kMaxAbsValue metres, and the mean leg is at least 1 / core::kMaxAbsValue metres

@@ -199,5 +199,90 @@ TEST(LoadClip, NamesFramesAsTheFileNumbersThem) {
       << st.error().message;
 }
 
+// load_clip_report (what inspect reads) is load_clip without the poses: the same clip,
+// decisions and floor, bit for bit.
+void expect_same_report(const std::string& path, const LoadOptions& options) {
+  SCOPED_TRACE(path);
+  auto full = load_clip(path, options);
+  auto report = load_clip_report(path, options, /*with_sha256=*/true);
+  ASSERT_EQ(full.ok(), report.ok());
+  if (!full.ok()) {
+    EXPECT_EQ(core::format_error(report.error()), core::format_error(full.error()));
+    return;
+  }
+  EXPECT_TRUE(report->poses.positions.empty());
+  EXPECT_EQ(report->sha256, full->sha256);
+  EXPECT_EQ(report->declared_frames, full->declared_frames);
+  EXPECT_EQ(report->converter.count, full->converter.count);
+  EXPECT_EQ(report->converter.reasons, full->converter.reasons);
+  EXPECT_EQ(report->clip.motion.num_frames, full->clip.motion.num_frames);
+  EXPECT_EQ(report->clip.motion.frame_time_s, full->clip.motion.frame_time_s);
+  EXPECT_EQ(report->normalise.unit.unit_m, full->normalise.unit.unit_m);
+  EXPECT_EQ(report->normalise.up.axis, full->normalise.up.axis);
+  EXPECT_EQ(report->normalise.up.agreement, full->normalise.up.agreement);
+  EXPECT_EQ(report->floor.frames, full->floor.frames);
+  EXPECT_EQ(report->floor.height_m, full->floor.height_m);
+  EXPECT_EQ(report->floor.minimum_m, full->floor.minimum_m);
+  EXPECT_EQ(report->floor.ankle_low_m, full->floor.ankle_low_m);
+  EXPECT_EQ(report->floor.toe_tip_low_m, full->floor.toe_tip_low_m);
+  EXPECT_TRUE(load_clip_report(path, options, /*with_sha256=*/false)->sha256.empty());
+}
+
+TEST(LoadClipReport, IsLoadClipWithoutThePosesForEveryBundledSample) {
+  for (const std::string& f : motion_files_under(test::source_dir() / "data")) {
+    expect_same_report(f, {});
+    LoadOptions up_z;  // a rotated clip, to exercise the normalisation too
+    up_z.normalise.up_axis = core::UpAxis::Z;
+    expect_same_report(f, up_z);
+  }
+}
+
+TEST(LoadClipReport, IsLoadClipWithoutThePosesForTheSharedCorpus) {
+  FOOTFALL_REQUIRE_SHARED_DATA();
+  for (const std::string& f : motion_files_under(test::shared_data())) expect_same_report(f, {});
+}
+
+TEST(LoadClipReport, RefusesAnAbsurdUnitAsLoadClipDoes) {
+  const std::string path = (test::source_dir() / "data/cmu-bvh/16_05.bvh").string();
+  for (double unit_m : {1e300, 1e-300}) {
+    LoadOptions options;
+    options.normalise.unit_m = unit_m;
+    expect_same_report(path, options);
+  }
+}
+
+// The range check runs a block of frames at a time: a clip that first leaves the range
+// late in the clip is refused at the same frame as load_clip's whole-clip check.
+TEST(LoadClipReport, NamesTheSameFrameForAFaultPastTheFirstBlock) {
+  const std::string path = (test::source_dir() / "data/cmu-bvh/16_05.bvh").string();
+  LoadOptions metres;
+  metres.normalise.unit_m = 1.0;
+  auto c = load_clip(path, metres);
+  ASSERT_TRUE(c.ok());
+  // The first frame past 100 whose largest coordinate beats every earlier frame's: a unit
+  // between the two puts it, and no earlier frame, beyond the limit.
+  double before = 0.0;
+  int frame = -1;
+  double at = 0.0;
+  for (int f = 0; f < c->poses.num_frames; ++f) {
+    double m = 0.0;
+    for (int j = 0; j < c->poses.num_joints; ++j) m = std::max(m, c->poses.position(f, j).cwiseAbs().maxCoeff());
+    if (f > 100 && m > before * (1 + 1e-6)) {
+      frame = f;
+      at = m;
+      break;
+    }
+    before = std::max(before, m);
+  }
+  ASSERT_GT(frame, 100) << "no frame past 100 reaches a new extreme";
+  LoadOptions options;
+  options.normalise.unit_m = core::kMaxAbsValue / (0.5 * (before + at));
+  auto full = load_clip(path, options);
+  ASSERT_FALSE(full.ok());
+  EXPECT_NE(full.error().message.find(frame_label(*c, frame, false) + ": "), std::string::npos)
+      << full.error().message;
+  expect_same_report(path, options);
+}
+
 }  // namespace
 }  // namespace footfall::pipeline

@@ -177,7 +177,7 @@ static const Registrar kInspect{
         int failures = 0;
         nlohmann::json all = nlohmann::json::array();
         for (const std::string& file : args->files) {
-          auto loaded = pipeline::load_clip(file, options);
+          auto loaded = pipeline::load_clip_report(file, options, /*with_sha256=*/args->json);
           if (!loaded.ok()) {
             ++failures;
             std::cerr << core::format_error(loaded.error()) << "\n";
