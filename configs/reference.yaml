@@ -188,12 +188,15 @@ outputs:
   # stats.json hold every target x method; the BVH stays one file per target x method,
   # OUT/<id>/<target>/<method>/retargeted.bvh) or per-item (one file per artefact, target
   # and method under OUT/<id>/<target>/<method>/). docs/formats.md, "Output layouts".
-  layout: per-item
+  layout: per-clip
   exr:
     # EXR pixel type: float or half.
     pixel_type: float
     # EXR compression: none, zip, zips, piz, rle.
     compression: zip
+    # Motion tensor layout: time-rows (a scanline per joint, frames along x: ZIP
+    # compresses along time) or frame-rows (a scanline per frame, the format-1 layout).
+    tensor_layout: time-rows
 
 run:
   # Worker threads; 0 = every hardware thread (`--threads N` overrides).

@@ -35,6 +35,7 @@
 #include "core/retarget.h"
 #include "core/schema.h"
 #include "io/exr/exr_options.h"
+#include "io/exr/motion_tensor.h"
 
 namespace footfall::pipeline {
 
@@ -168,9 +169,10 @@ struct OutputsConfig {
   std::string dir = "out";  // absolute after loading (relative to the config file's folder)
   // Artefact writers to run, by name (pipeline/artefacts.h: tensor, trajectory, bvh, stats).
   std::vector<std::string> artefacts = default_artefacts();
-  OutputLayout layout = OutputLayout::PerItem;                       // kOutputLayoutNames
+  OutputLayout layout = OutputLayout::PerClip;                       // kOutputLayoutNames
   io::ExrPixelType exr_pixel_type = io::ExrPixelType::Float;         // io::kExrPixelTypeNames
   io::ExrCompression exr_compression = io::ExrCompression::Zip;      // io::kExrCompressionNames
+  io::TensorLayout tensor_layout = io::TensorLayout::TimeRows;       // io::kTensorLayoutNames
 
   bool operator==(const OutputsConfig&) const = default;
 };

@@ -364,6 +364,13 @@ constexpr Field<OutputsConfig> kExrFields[] = {
      [](YAML::Emitter& out, const OutputsConfig& o, const EmitOptions&) {
        out << std::string(core::enum_name<io::ExrCompression>(io::kExrCompressionNames, o.exr_compression));
      }},
+    {"tensor_layout",
+     [](Reader& r, const Entry& e, const std::string& p, OutputsConfig& o) {
+       if (auto v = r.enumeration<io::TensorLayout>(e.value, e.key_node, p, io::kTensorLayoutNames)) o.tensor_layout = *v;
+     },
+     [](YAML::Emitter& out, const OutputsConfig& o, const EmitOptions&) {
+       out << std::string(core::enum_name<io::TensorLayout>(io::kTensorLayoutNames, o.tensor_layout));
+     }},
 };
 static_assert(complete(kExrFields));
 

@@ -1,5 +1,7 @@
-// `trajectory`: trajectory.exr, heel and toe paths of the source (scaled) against the
-// result, the paper's Fig. 7 for every clip (docs/formats.md). Drawn as it is written.
+// `trajectory`: trajectory.exr, heel and toe heights over time and paths from above, the
+// source (scaled) against the result (docs/formats.md). One image per target x method, or
+// (per-clip layout) one OUT/<id>/trajectory.exr with each as the part "<target>/<method>".
+#include "io/exr/exr_multipart.h"
 #include "io/exr/trajectory_image.h"
 #include "pipeline/artefacts.h"
 
@@ -49,6 +51,8 @@ io::TrajectoryInput trajectory_input(const ArtefactInput& in) {
   t.distorted.resize(static_cast<size_t>(frames));
   for (int f = 0; f < frames; ++f) t.distorted[static_cast<size_t>(f)] = in.metrics().flags[static_cast<size_t>(f)].distorted();
   t.title = in.clip.outcome.task.id + " / " + in.target.name + " / " + in.variant.label;
+  t.ground_y_m = in.clip.ground_height_m;
+  t.frame_time_s = lc.clip.motion.frame_time_s;  // after any resampling
   return t;
 }
 
@@ -57,17 +61,35 @@ class TrajectoryArtefact final : public ArtefactWriter {
   std::string_view name() const override { return "trajectory"; }
   core::Result<PreparedFile> prepare(const ArtefactInput& in, StageTimes* times) const override {
     const auto t0 = Clock::now();
-    auto input = std::make_shared<io::TrajectoryInput>(trajectory_input(in));
     io::TrajectoryImageOptions opt;
     opt.compression = in.ctx.cfg->outputs.exr_compression;
-    double* seconds = &times->trajectory_s;
-    *seconds += seconds_since(t0);
-    return PreparedFile{"trajectory.exr", {}, [input, opt, seconds](const std::string& path) {
-                          const auto t1 = Clock::now();
-                          core::Status st = io::write_trajectory_image(path, *input, opt);
-                          *seconds += seconds_since(t1);
-                          return st;
-                        }};
+    auto bytes = io::encode_trajectory_image(trajectory_input(in), opt);
+    times->trajectory_s += seconds_since(t0);
+    if (!bytes.ok()) {
+      core::Error e = bytes.error();
+      e.file = in.clip.outcome.task.path;
+      e.message = "target '" + in.target.name + "', " + in.variant.label + ": trajectory image: " + e.message;
+      return e;
+    }
+    return PreparedFile{"trajectory.exr", std::move(*bytes), {}};
+  }
+  std::string_view clip_file() const override { return "trajectory.exr"; }
+  // The items' images as the parts "<target>/<method>", compressed chunks copied as they are.
+  core::Result<std::string> combine(const RunContext&, const ParsedClip& clip, std::span<const ItemFile> items,
+                                    StageTimes* times) const override {
+    const auto t0 = Clock::now();
+    std::vector<io::NamedExr> parts;
+    parts.reserve(items.size());
+    for (const ItemFile& item : items) parts.push_back({item.name, item.bytes});
+    auto bytes = io::assemble_multipart_exr(parts);
+    times->trajectory_s += seconds_since(t0);
+    if (!bytes.ok()) {
+      core::Error e = bytes.error();
+      e.file = clip.outcome.task.path;
+      e.message = "trajectory images: " + e.message;
+      return e;
+    }
+    return std::move(*bytes);
   }
 };
 

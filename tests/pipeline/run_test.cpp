@@ -3,6 +3,7 @@
 // incremental re-run, and third-party readers of the outputs.
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -20,6 +21,7 @@
 #include "core/clip.h"
 #include "core/kinematics.h"
 #include "io/bvh/bvh_reader.h"
+#include "io/exr/exr_multipart.h"
 #include "io/exr/motion_tensor.h"
 #include "tests/test_support.h"
 
@@ -55,8 +57,8 @@ fs::path make_corpus(const std::string& name, bool with_bad) {
   return dir;
 }
 
-// A config next to the corpus: two targets, two methods, 30 fps.
-fs::path write_config(const fs::path& corpus, const std::string& extra = "") {
+// A config next to the corpus: two targets, two methods, 30 fps, the given output layout.
+fs::path write_config(const fs::path& corpus, const std::string& extra = "", const std::string& layout = "per-item") {
   const fs::path cfg = corpus.parent_path() / "run.yaml";
   write_text(cfg,
              "version: 1\n"
@@ -68,7 +70,7 @@ fs::path write_config(const fs::path& corpus, const std::string& extra = "") {
              "    - name: aug\n"
              "      sample: {count: 1, seed: 7}\n"
              "  methods: [root-scale, limb-vector]\n"
-             "outputs: {dir: out}\n" +
+             "outputs: {dir: out, layout: " + layout + "}\n" +
                  extra);
   return cfg;
 }
@@ -196,10 +198,12 @@ TEST(Run, TargetSkeletonFilesOfEitherFormatRetargetEveryClip) {
   fs::remove_all(corpus.parent_path());
 }
 
-TEST(Run, OutputsAreByteIdenticalWithOneAndTwoThreads) {
+class RunLayouts : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(RunLayouts, OutputsAreByteIdenticalWithOneAndTwoThreads) {
   REQUIRE_FOOTFALL_EXE();
-  const fs::path corpus = make_corpus("run-determinism", true);
-  const fs::path cfg = write_config(corpus);
+  const fs::path corpus = make_corpus(std::string("run-determinism-") + GetParam(), true);
+  const fs::path cfg = write_config(corpus, "", GetParam());
   // The same output folder for both runs (the report's re-run commands name it).
   const fs::path out = corpus.parent_path() / "out", out1 = corpus.parent_path() / "out1",
                  out2 = corpus.parent_path() / "out2";
@@ -214,7 +218,8 @@ TEST(Run, OutputsAreByteIdenticalWithOneAndTwoThreads) {
   EXPECT_EQ(json::parse(b["run-log.json"])["threads"], 2);
   a.erase("run-log.json");
   b.erase("run-log.json");
-  EXPECT_GT(a.size(), 30u);
+  // Corpus files + 2 clips x (clip.json + 4 BVH + 3 clip files | 16 item files).
+  EXPECT_GT(a.size(), std::string(GetParam()) == "per-clip" ? 15u : 30u);
   ASSERT_EQ(a.size(), b.size());
   for (const auto& [path, bytes] : a) {
     ASSERT_TRUE(b.count(path)) << path;
@@ -222,6 +227,9 @@ TEST(Run, OutputsAreByteIdenticalWithOneAndTwoThreads) {
   }
   fs::remove_all(corpus.parent_path());
 }
+
+INSTANTIATE_TEST_SUITE_P(Run, RunLayouts, ::testing::Values("per-clip", "per-item"),
+                         [](const auto& p) { return std::string(p.param) == "per-clip" ? "PerClip" : "PerItem"; });
 
 TEST(Run, AConfigErrorExitsTwoAndWritesNothing) {
   REQUIRE_FOOTFALL_EXE();
@@ -420,14 +428,16 @@ TEST(Run, TensorJointPositionsMatchForwardKinematicsOfTheRetargetedBvh) {
   REQUIRE_FOOTFALL_EXE();
   if (::access("/usr/bin/python3", X_OK) != 0) GTEST_SKIP() << "/usr/bin/python3 is absent";
   const fs::path corpus = make_corpus("run-tensor", false);
-  const fs::path cfg = write_config(corpus);
+  const fs::path cfg = write_config(corpus, "", "per-clip");
   std::string output;
   ASSERT_EQ(run_footfall("'" + cfg.string() + "'", &output), 0) << output;
-  const fs::path dir = corpus.parent_path() / "out/good/07_12/aug-0/limb-vector-robust";
+  // The clip's one tensor file; OpenImageIO reads the item's part by its name.
+  const fs::path clip_dir = corpus.parent_path() / "out/good/07_12";
+  const fs::path dir = clip_dir / "aug-0/limb-vector-robust";
   int code = -1;
   const std::string dump = test::run_command("/usr/bin/python3 '" +
                                            (test::source_dir() / "tests/io/exr/read_tensor_oiio.py").string() +
-                                           "' '" + (dir / "motion.exr").string() + "'",
+                                           "' '" + (clip_dir / "motion.exr").string() + "' aug-0/limb-vector-robust",
                                        &code);
   if (code == 77) GTEST_SKIP() << "/usr/bin/python3 lacks OpenImageIO (Debian python3-openimageio)";
   ASSERT_EQ(code, 0) << dump;
@@ -519,7 +529,7 @@ fs::path write_quick_config(const fs::path& corpus, const std::string& roots, co
                   "retarget:\n"
                   "  targets: [{preset: uniform-80}" + std::string(extra_target ? ", {preset: long-legs}" : "") + "]\n"
                   "  methods: [root-scale]\n"
-                  "outputs: {dir: '" + out + "', artefacts: [stats, bvh]}\n" + extra);
+                  "outputs: {dir: '" + out + "', artefacts: [stats, bvh], layout: per-item}\n" + extra);
   return cfg;
 }
 
@@ -707,6 +717,70 @@ TEST(Run, ClipsWithClashingNamesAreAllUpToDateOnAnIncrementalReRun) {
   ASSERT_EQ(run_footfall("'" + cfg.string() + "'", &output), 0) << output;
   EXPECT_NE(output.find("3 clips: 0 converted, 3 up to date"), std::string::npos) << output;
   fs::remove_all(base);
+}
+
+// The per-clip layout holds what the per-item layout writes, item for item: each tensor
+// part reads back equal to the item's own file (every value and attribute), each stats
+// record is the item's stats.json, each trajectory part is there by name, and the BVH files
+// are the same. Three files per clip (and clip.json) hold every target x method.
+TEST(Run, PerClipFilesHoldEveryTargetAndMethodAsThePerItemFilesDo) {
+  REQUIRE_FOOTFALL_EXE();
+  const fs::path corpus = make_corpus("run-per-clip", false);
+  const fs::path cfg_item = write_config(corpus, "", "per-item");
+  std::string output;
+  ASSERT_EQ(run_footfall("'" + cfg_item.string() + "' --threads 2", &output), 0) << output;
+  const fs::path item = corpus.parent_path() / "out-item";
+  fs::rename(corpus.parent_path() / "out", item);
+  const fs::path cfg_clip = write_config(corpus, "", "per-clip");
+  ASSERT_EQ(run_footfall("'" + cfg_clip.string() + "' --threads 2", &output), 0) << output;
+  const fs::path out = corpus.parent_path() / "out";
+
+  const std::vector<std::string> names{"uniform-80/root-scale", "uniform-80/limb-vector-robust", "aug-0/root-scale",
+                                       "aug-0/limb-vector-robust"};
+  for (const char* id : {"good/07_12", "good/02_03"}) {
+    const fs::path clip = out / id;
+    std::vector<std::string> files = artefacts_under(clip);
+    std::sort(files.begin(), files.end());
+    std::vector<std::string> expected{"clip.json", "motion.exr", "stats.json", "trajectory.exr"};
+    for (const std::string& n : names) expected.push_back(n + "/retargeted.bvh");
+    std::sort(expected.begin(), expected.end());
+    EXPECT_EQ(files, expected) << id;
+
+    auto listed = io::list_motion_tensors((clip / "motion.exr").string());
+    ASSERT_TRUE(listed.ok()) << core::format_error(listed.error());
+    EXPECT_EQ(*listed, names);
+    auto parts = io::list_exr_parts((clip / "trajectory.exr").string());
+    ASSERT_TRUE(parts.ok()) << core::format_error(parts.error());
+    EXPECT_EQ(*parts, names);
+    const json records = json::parse(read_text(clip / "stats.json"));
+    ASSERT_EQ(records["records"].size(), names.size());
+    for (size_t i = 0; i < names.size(); ++i) {
+      const fs::path dir = item / id / names[i];
+      auto whole = io::read_motion_tensor((dir / "motion.exr").string());
+      auto part = io::read_motion_tensor((clip / "motion.exr").string(), names[i]);
+      ASSERT_TRUE(whole.ok() && part.ok()) << names[i];
+      EXPECT_EQ(part->num_frames, whole->num_frames);
+      EXPECT_EQ(part->joint_names, whole->joint_names);
+      EXPECT_EQ(part->parents, whole->parents);
+      EXPECT_TRUE(part->rotations == whole->rotations) << names[i];
+      EXPECT_TRUE(part->positions == whole->positions) << names[i];
+      EXPECT_EQ(part->frame_channel_names, whole->frame_channel_names);
+      EXPECT_TRUE(part->frame_channels == whole->frame_channels) << names[i];
+      EXPECT_EQ(part->fps, whole->fps);
+      EXPECT_EQ(part->scale, whole->scale);
+      // Same attributes but the config fingerprint (the configs differ in the layout).
+      auto a = part->string_attributes, b = whole->string_attributes;
+      EXPECT_NE(a.at("configFingerprint"), b.at("configFingerprint"));
+      a.erase("configFingerprint");
+      b.erase("configFingerprint");
+      EXPECT_EQ(a, b) << names[i];
+      json record = json::parse(read_text(dir / "stats.json"));
+      record.erase("schema_version");
+      EXPECT_EQ(records["records"][i], record) << names[i];
+      EXPECT_EQ(read_text(clip / names[i] / "retargeted.bvh"), read_text(dir / "retargeted.bvh")) << names[i];
+    }
+  }
+  fs::remove_all(corpus.parent_path());
 }
 
 }  // namespace

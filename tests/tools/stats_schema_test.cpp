@@ -68,7 +68,7 @@ TEST(StatsSchema, RetargetStatsAndRunWriteTheSameRecordForTheSameClipTargetAndMe
                                      "  targets: [{preset: paper-table1}]\n"
                                      "  methods: [limb-vector]\n"
                                      "  ground_match: [robust]\n"
-                                     "outputs: {dir: out, artefacts: [stats]}\n";
+                                     "outputs: {dir: out, artefacts: [stats], layout: per-item}\n";
   std::string output;
   ASSERT_EQ(footfall("run '" + (dir / "run.yaml").string() + "' --threads 1", &output), 0) << output;
   ASSERT_EQ(footfall("retarget '" + clip.string() + "' --target paper-table1 --method limb-vector "
