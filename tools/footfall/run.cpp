@@ -82,7 +82,9 @@ const Registrar kRun{
       sub.footer(
           "Exit codes: 0 every clip converted (or up to date); 1 some clips failed (listed with\n"
           "file:line:col errors on stderr and in OUT/report.md); 2 config or usage error, nothing done.\n"
-          "Outputs: OUT/<clip id>/<target>/<method>/{motion.exr,trajectory.exr,retargeted.bvh,stats.json},\n"
+          "Outputs (outputs.layout per-clip, the default): OUT/<clip id>/{motion.exr,trajectory.exr,stats.json}\n"
+          "holding every target x method, and OUT/<clip id>/<target>/<method>/retargeted.bvh; per-item:\n"
+          "OUT/<clip id>/<target>/<method>/{motion.exr,trajectory.exr,retargeted.bvh,stats.json}. Always\n"
           "OUT/manifest.json, OUT/summary.csv, OUT/report.md, OUT/run-log.json (timings). See docs/pipeline.md.");
       sub.add_option("config", args->config, "Run configuration (YAML; configs/reference.yaml documents every key)")
           ->required();
