@@ -53,26 +53,25 @@ core::Result<core::Skeleton> target_skeleton(const LoadedClip& lc, const Resolve
   return core::apply_proportions(lc.clip.skeleton, lc.legs, proportions);
 }
 
-// The first non-finite value of the retargeted motion, as an error naming the clip's file
-// and frame; nullopt when every rotation and translation is finite (then so is every
-// global position: the source's are checked at load, and offsets are finite).
-std::optional<core::Error> find_non_finite_motion(const RunContext& ctx, const ParsedClip& clip,
-                                                  const ResolvedTarget& target, const Variant& variant,
-                                                  const core::RetargetResult& res) {
-  const core::Motion& m = res.motion;
-  for (int f = 0; f < m.num_frames; ++f) {
-    for (int j = 0; j < m.num_joints; ++j) {
-      const Eigen::Quaterniond& q = m.rotation(f, j);
-      const Eigen::Vector3d& t = m.translation(f, j);
-      if (q.coeffs().allFinite() && t.allFinite()) continue;
+// The first non-finite global of the result's tracks, as an error naming the clip's file
+// and frame; nullopt when all are finite. The tracks hold the joints whose locals the
+// retargeting changes (hips, knees through the ankles, ankles, the root through the pelvis)
+// or that descend from them, so a non-finite value it made shows here; every other local
+// is the source's, which the load checked.
+std::optional<core::Error> find_non_finite_track(const RunContext& ctx, const ParsedClip& clip,
+                                                 const ResolvedTarget& target, const Variant& variant,
+                                                 const core::RetargetResult& res, const core::JointTracks& tracks) {
+  for (int f = 0; f < tracks.num_frames; ++f) {
+    for (int slot = 0; slot < tracks.num_slots(); ++slot) {
+      const Eigen::Vector3d& p = tracks.position(f, slot);
+      const Eigen::Quaterniond& q = tracks.rotation(f, slot);
+      if (p.allFinite() && q.coeffs().allFinite()) continue;
       return core::make_error(
           core::ErrorCode::Internal, clip.outcome.task.path, 0, 0,
-          fmt::format("target '{}', {}: {}: retargeted joint '{}' has rotation ({:.6g}, {:.6g}, {:.6g}, {:.6g}) and "
-                      "translation ({:.6g}, {:.6g}, {:.6g})",
-                      target.name, variant.label,
-                      frame_label(*clip.loaded, f, ctx.cfg->normalise.resample_fps.has_value()),
-                      res.skeleton.joints[static_cast<size_t>(j)].name, q.x(), q.y(), q.z(), q.w(), t.x(), t.y(),
-                      t.z()));
+          fmt::format("target '{}', {}: {}: retargeted joint '{}' is at ({:.6g}, {:.6g}, {:.6g}) m", target.name,
+                      variant.label, frame_label(*clip.loaded, f, ctx.cfg->normalise.resample_fps.has_value()),
+                      res.skeleton.joints[static_cast<size_t>(tracks.joints[static_cast<size_t>(slot)])].name, p.x(),
+                      p.y(), p.z()));
     }
   }
   return std::nullopt;
@@ -111,7 +110,7 @@ bool retarget_item(const RunContext& ctx, const ParsedClip& clip, const Resolved
   out->times.retarget_s += seconds_since(t0);
   // The retargeted motion must be finite, as the source is: a fault here is a bug, named
   // with the clip's file and frame, and stops the item before anything is written.
-  if (auto fault = find_non_finite_motion(ctx, clip, target, variant, b.result)) {
+  if (auto fault = find_non_finite_track(ctx, clip, target, variant, b.result, b.tracks)) {
     out->error = std::move(*fault);
     return false;
   }

@@ -338,7 +338,9 @@ core::Status write_run_log(const RunContext& ctx, const RunSummary& s, int threa
   log["stage_thread_seconds"] = {{"parse", s.times.parse_s},       {"resample", s.times.resample_s},
                                  {"source_metrics", s.times.source_metrics_s},
                                  {"retarget", s.times.retarget_s}, {"metrics", s.times.metrics_s},
+                                 {"export_fk", s.times.export_fk_s},
                                  {"tensor_encode", s.times.encode_s}, {"trajectory", s.times.trajectory_s},
+                                 {"assemble", s.times.assemble_s},
                                  {"bvh", s.times.bvh_s},          {"stats", s.times.stats_s},
                                  {"write", s.times.write_s},
                                  {"incremental_check", s.times.hash_check_s}};
@@ -386,7 +388,9 @@ StageTimes& operator+=(StageTimes& t, const StageTimes& j) {
   t.source_metrics_s += j.source_metrics_s;
   t.retarget_s += j.retarget_s;
   t.metrics_s += j.metrics_s;
+  t.export_fk_s += j.export_fk_s;
   t.encode_s += j.encode_s;
+  t.assemble_s += j.assemble_s;
   t.trajectory_s += j.trajectory_s;
   t.bvh_s += j.bvh_s;
   t.stats_s += j.stats_s;

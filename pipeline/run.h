@@ -72,9 +72,11 @@ struct StageTimes {
   double parse_s = 0.0;      // read + build + legs + trim + normalise + FK + floor
   double resample_s = 0.0;
   double source_metrics_s = 0.0;
-  double retarget_s = 0.0;   // target skeleton + retarget + forward kinematics
+  double retarget_s = 0.0;   // target skeleton + retarget (+ the tracks the metrics read)
   double metrics_s = 0.0;    // measure_retarget + measure_invariants
+  double export_fk_s = 0.0;  // every joint's globals, for the artefacts that need them (tensor)
   double encode_s = 0.0;     // motion tensor EXR encode (in memory)
+  double assemble_s = 0.0;   // per-clip layout: joining the items' EXR parts into the clip's files
   double bvh_s = 0.0;        // retargeted BVH text
   double stats_s = 0.0;      // stats JSON text
   double trajectory_s = 0.0; // trajectory image: render, EXR encode and write

@@ -58,7 +58,10 @@ class TensorArtefact final : public ArtefactWriter {
  public:
   std::string_view name() const override { return "tensor"; }
   core::Result<PreparedFile> prepare(const ArtefactInput& in, StageTimes* times) const override {
-    const auto t0 = Clock::now();
+    auto t0 = Clock::now();
+    (void)in.poses();  // every joint's globals, timed apart from the encoder
+    times->export_fk_s += seconds_since(t0);
+    t0 = Clock::now();
     io::ExrOptions exr;
     exr.pixel = in.ctx.cfg->outputs.exr_pixel_type;
     exr.compression = in.ctx.cfg->outputs.exr_compression;
@@ -81,7 +84,7 @@ class TensorArtefact final : public ArtefactWriter {
     parts.reserve(items.size());
     for (const ItemFile& item : items) parts.push_back({item.name, item.bytes});
     auto bytes = io::assemble_multipart_exr(parts);
-    times->encode_s += seconds_since(t0);
+    times->assemble_s += seconds_since(t0);
     if (!bytes.ok()) {
       core::Error e = bytes.error();
       e.file = clip.outcome.task.path;

@@ -82,7 +82,7 @@ class TrajectoryArtefact final : public ArtefactWriter {
     parts.reserve(items.size());
     for (const ItemFile& item : items) parts.push_back({item.name, item.bytes});
     auto bytes = io::assemble_multipart_exr(parts);
-    times->trajectory_s += seconds_since(t0);
+    times->assemble_s += seconds_since(t0);
     if (!bytes.ok()) {
       core::Error e = bytes.error();
       e.file = clip.outcome.task.path;
