@@ -1,7 +1,9 @@
 #include "io/exr/trajectory_image.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
 
 #include <Imath/half.h>
 #include <OpenEXR/ImfChannelList.h>
@@ -65,24 +67,19 @@ core::Status check(const TrajectoryInput& in, const TrajectoryImageOptions& o) {
   return core::Ok{};
 }
 
-// The canvas's sRGB pixels, linearised, as T (float or half). Most pixels share a few
-// colours (backgrounds, grid, flat strips), so remembering the last conversion of each
-// channel skips almost every pow: the same values, fewer calls.
+// The canvas's 8-bit sRGB pixels, linearised, as T (float or half): one table look-up per
+// channel, the table converted to T once.
 template <typename T>
-void linearise(const std::vector<float>& srgb, std::vector<T>* out) {
+void linearise(const std::vector<std::uint8_t>& srgb, std::vector<T>* out) {
+  static const std::array<T, 256> table = [] {
+    std::array<T, 256> t{};
+    const float* linear = trajectory_detail::srgb8_to_linear_table();
+    for (size_t i = 0; i < 256; ++i) t[i] = T(linear[i]);
+    return t;
+  }();
   out->resize(srgb.size());
-  float last_in[3] = {-1.0f, -1.0f, -1.0f};
-  T last_out[3] = {T(0.0f), T(0.0f), T(0.0f)};
-  for (size_t i = 0; i < srgb.size(); i += 3) {
-    for (size_t ch = 0; ch < 3; ++ch) {
-      const float v = srgb[i + ch];
-      if (v != last_in[ch]) {
-        last_in[ch] = v;
-        last_out[ch] = T(trajectory_detail::srgb_to_linear(std::clamp(v, 0.0f, 1.0f)));
-      }
-      (*out)[i + ch] = last_out[ch];
-    }
-  }
+  T* o = out->data();
+  for (size_t i = 0; i < srgb.size(); ++i) o[i] = table[srgb[i]];
 }
 
 // Per-thread buffers of encode and write: the canvas and the linear pixels. Kept between

@@ -1,8 +1,10 @@
 #include "io/exr/trajectory_raster.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 
 namespace footfall::io::trajectory_detail {
 namespace {
@@ -98,19 +100,30 @@ float srgb_to_linear(float c) {
   return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
 }
 
+const float* srgb8_to_linear_table() {
+  static const auto table = [] {
+    std::array<float, 256> t{};
+    for (int i = 0; i < 256; ++i) t[static_cast<size_t>(i)] = srgb_to_linear(static_cast<float>(i) / 255.0f);
+    return t;
+  }();
+  return table.data();
+}
+
 void Canvas::reset(int width, int height, Rgb background) {
-  width_ = width;
-  height_ = height;
   const size_t n = static_cast<size_t>(width) * static_cast<size_t>(height);
-  rgb_.resize(n * 3);
-  for (size_t i = 0; i < rgb_.size(); i += 3) {
-    rgb_[i] = background.r;
-    rgb_[i + 1] = background.g;
-    rgb_[i + 2] = background.b;
+  if (width != width_ || height != height_ || coverage_.size() != n) {
+    width_ = width;
+    height_ = height;
+    rgb_.resize(n * 3);
+    coverage_.assign(n, 0.0f);
+    span_x0_.assign(static_cast<size_t>(height), width);
+    span_x1_.assign(static_cast<size_t>(height), 0);
   }
-  coverage_.assign(n, 0.0f);
-  span_x0_.assign(static_cast<size_t>(height), width);
-  span_x1_.assign(static_cast<size_t>(height), 0);
+  // The first row pixel by pixel, then every other row copied from it.
+  const size_t row = static_cast<size_t>(width) * 3;
+  const std::uint8_t bg[3] = {code(background.r), code(background.g), code(background.b)};
+  for (size_t i = 0; i < row; i += 3) std::memcpy(&rgb_[i], bg, 3);
+  for (size_t y = 1; y < static_cast<size_t>(height); ++y) std::memcpy(&rgb_[y * row], rgb_.data(), row);
   clip_ = {0, 0, width, height};
 }
 
@@ -122,14 +135,11 @@ void Canvas::fill_rect(Rect r, Rgb c, float alpha) {
   if (alpha <= 0.0f) return;
   const int x0 = std::max(r.x0, clip_.x0), x1 = std::min(r.x1, clip_.x1);
   const int y0 = std::max(r.y0, clip_.y0), y1 = std::min(r.y1, clip_.y1);
+  const std::uint8_t opaque[3] = {code(c.r), code(c.g), code(c.b)};
   for (int y = y0; y < y1; ++y) {
     if (alpha >= 1.0f) {  // opaque: a plain fill
-      float* p = &rgb_[(static_cast<size_t>(y) * static_cast<size_t>(width_) + static_cast<size_t>(x0)) * 3];
-      for (int x = x0; x < x1; ++x, p += 3) {
-        p[0] = c.r;
-        p[1] = c.g;
-        p[2] = c.b;
-      }
+      std::uint8_t* p = &rgb_[(static_cast<size_t>(y) * static_cast<size_t>(width_) + static_cast<size_t>(x0)) * 3];
+      for (int x = x0; x < x1; ++x, p += 3) std::memcpy(p, opaque, 3);
       continue;
     }
     for (int x = x0; x < x1; ++x) blend_unchecked(x, y, c, alpha);
@@ -186,10 +196,15 @@ void Canvas::stroke(const std::vector<Eigen::Vector2d>& points_in, double width_
       touched_y0 = std::min(touched_y0, y);
       touched_y1 = std::max(touched_y1, y + 1);
       float* row = &coverage_[static_cast<size_t>(y) * static_cast<size_t>(width_)];
+      // The distance from pixel centre p to the segment, with p - a = (qx, qy) stepped
+      // along the row: the projection parameter is linear in x.
+      const double qy = py - a.y();
+      const double inv_len2 = len2 > 0.0 ? 1.0 / len2 : 0.0;
       for (int x = x0; x < x1; ++x) {
-        const Eigen::Vector2d p(x + 0.5, y + 0.5);
-        const double t = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-        const double d2 = (p - (a + t * ab)).squaredNorm();
+        const double qx = x + 0.5 - a.x();
+        const double t = std::clamp((qx * ab.x() + qy * ab.y()) * inv_len2, 0.0, 1.0);
+        const double dx = qx - t * ab.x(), dy = qy - t * ab.y();
+        const double d2 = dx * dx + dy * dy;
         if (d2 >= radius2) continue;
         const float cov = static_cast<float>(std::clamp(radius - std::sqrt(d2), 0.0, 1.0));
         row[x] = std::max(row[x], cov);

@@ -1,8 +1,11 @@
 // Internal to the trajectory image (io/exr/trajectory_*.cpp): a small RGB raster with the
-// drawing primitives the panels use. Drawing happens in display (sRGB-encoded) space, so
-// antialiased edges look even on screen; the pixels are linearised once when encoded.
+// drawing primitives the panels use. Drawing happens in display (sRGB-encoded) space, 8 bits
+// per channel, so antialiased edges look even on screen and the canvas is small (a third of
+// float RGB's bytes to fill and blend); the pixels are linearised once when encoded, by a
+// 256-entry table.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -17,6 +20,9 @@ struct Rgb {
 
 float srgb_to_linear(float c);
 
+// 8-bit sRGB code value to linear, for each of the 256 codes.
+const float* srgb8_to_linear_table();
+
 struct Rect {
   int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // [x0, x1) x [y0, y1)
   int width() const { return x1 - x0; }
@@ -26,7 +32,9 @@ struct Rect {
 class Canvas {
  public:
   Canvas() = default;
-  // Resizes to width x height and fills with background; storage is kept between calls.
+  // Resizes to width x height and fills with background; storage is kept between calls
+  // (and the per-pixel stroke coverage, which every stroke leaves zero, is only cleared
+  // when the size changes).
   void reset(int width, int height, Rgb background);
 
   void set_clip(Rect r);
@@ -55,19 +63,29 @@ class Canvas {
 
   int width() const { return width_; }
   int height() const { return height_; }
-  const std::vector<float>& pixels() const { return rgb_; }  // sRGB, row-major, top row first
+  // 8-bit sRGB code values, row-major, top row first: pixels()[(y * width + x) * 3 + c].
+  const std::vector<std::uint8_t>& pixels() const { return rgb_; }
+
+  // The 8-bit code of an sRGB value in [0, 1] (clamped), rounded to nearest.
+  static std::uint8_t code(float v) {
+    const float c = v <= 0.0f ? 0.0f : v >= 1.0f ? 255.0f : v * 255.0f;
+    return static_cast<std::uint8_t>(c + 0.5f);
+  }
 
  private:
+  static std::uint8_t mix(std::uint8_t p, float target, float a) {
+    return static_cast<std::uint8_t>(p + (target - p) * a + 0.5f);  // in [0, 255.5)
+  }
   void blend_unchecked(int x, int y, Rgb c, float alpha) {
-    float* p = &rgb_[(static_cast<size_t>(y) * static_cast<size_t>(width_) + static_cast<size_t>(x)) * 3];
+    std::uint8_t* p = &rgb_[(static_cast<size_t>(y) * static_cast<size_t>(width_) + static_cast<size_t>(x)) * 3];
     const float a = alpha < 1.0f ? alpha : 1.0f;
-    p[0] += (c.r - p[0]) * a;
-    p[1] += (c.g - p[1]) * a;
-    p[2] += (c.b - p[2]) * a;
+    p[0] = mix(p[0], code(c.r), a);
+    p[1] = mix(p[1], code(c.g), a);
+    p[2] = mix(p[2], code(c.b), a);
   }
 
   int width_ = 0, height_ = 0;
-  std::vector<float> rgb_;
+  std::vector<std::uint8_t> rgb_;
   std::vector<float> coverage_;  // per pixel, zero outside a stroke in progress
   std::vector<int> span_x0_, span_x1_;  // per row, [x0, x1) touched by the stroke in progress
   std::vector<Eigen::Vector2d> thinned_;

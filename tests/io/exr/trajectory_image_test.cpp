@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <limits>
 #include <sstream>
+#include <thread>
 
 #include "core/rotation.h"
 #include "io/exr/trajectory_panels.h"
@@ -406,12 +407,36 @@ TEST(TrajectoryImage, EncodedBytesAreTheWrittenFileAndOpenImageIoReadsTheStrips)
   EXPECT_FALSE(is_green(read_pixel(quarter, mid_y))) << read_pixel(quarter, mid_y).transpose();
   EXPECT_TRUE(is_green(read_pixel(three_quarters, mid_y))) << read_pixel(three_quarters, mid_y).transpose();
   EXPECT_FALSE(is_green(read_pixel(three_quarters, (left.y0 + left.y1) / 2)));
-  // The green is the palette's: sRGB (0.35, 0.95, 0.45) linearised, to half precision.
+  // The green is the palette's: sRGB (0.35, 0.95, 0.45), drawn as the 8-bit codes (89, 242,
+  // 115) and linearised, to half precision.
   const Eigen::Vector3f g = read_pixel(three_quarters, mid_y);
-  EXPECT_NEAR(g.x(), 0.1005f, 2e-3f);
-  EXPECT_NEAR(g.y(), 0.8900f, 2e-3f);
-  EXPECT_NEAR(g.z(), 0.1706f, 2e-3f);
+  EXPECT_NEAR(g.x(), 0.09990f, 1e-4f);
+  EXPECT_NEAR(g.y(), 0.88792f, 5e-4f);
+  EXPECT_NEAR(g.z(), 0.17144f, 1e-4f);
   fs::remove_all(dir);
+}
+
+// A thread keeps its canvas between images, and the canvas clears its per-pixel stroke
+// coverage only when the size changes (every stroke leaves it zero): so an image must come
+// out byte for byte the same whatever the thread drew before it, at the same or another size.
+TEST(TrajectoryImage, BytesDoNotDependOnTheImagesDrawnBefore) {
+  const TrajectoryInput walk = synthetic_walk(480, core::deg_to_rad(30.0));
+  TrajectoryInput still = standing(300);
+  still.title = "STANDING";
+  std::string first_thread;  // the first image of a thread
+  std::thread([&] { first_thread = encode_trajectory_image(walk).value(); }).join();
+  auto first = encode_trajectory_image(walk);
+  ASSERT_TRUE(first.ok()) << core::format_error(first.error());
+  TrajectoryImageOptions other_size;
+  other_size.width = 300;
+  other_size.height = 220;
+  for (const TrajectoryImageOptions& between : {TrajectoryImageOptions{}, other_size}) {
+    ASSERT_TRUE(encode_trajectory_image(still, between).ok());
+    auto again = encode_trajectory_image(walk);
+    ASSERT_TRUE(again.ok());
+    EXPECT_TRUE(again.value() == first.value()) << "after an image of " << between.width << " x " << between.height;
+  }
+  EXPECT_TRUE(first_thread == first.value()) << "the first image of a thread differs";
 }
 
 }  // namespace
