@@ -20,7 +20,7 @@ using core::ErrorCode;
 using core::make_error;
 using trajectory_detail::Canvas;
 
-constexpr int kTrajectoryZipLevel = 2;  // for ZIP and ZIPS; see make_part
+constexpr int kTrajectoryZipLevel = 1;  // for ZIP and ZIPS; see make_part
 
 core::Status check(const TrajectoryInput& in, const TrajectoryImageOptions& o) {
   auto bad = [](const std::string& m) { return make_error(ErrorCode::InvalidArgument, "", 0, 0, m); };
@@ -101,9 +101,10 @@ exr_detail::PartToWrite make_part(const TrajectoryInput& input, const Trajectory
   Imf::Header& header = part.header;
   header = Imf::Header(window, window, 1.0f, Imath::V2f(0, 0), 1.0f, Imf::INCREASING_Y,
                        exr_detail::to_imf(options.compression));
-  // zlib level 2 instead of OpenEXR's default 4 for this picture: on a 720-frame clip the
-  // whole write of the former 1024 x 512 image took 26 % fewer instructions (callgrind) for
-  // a 5 % larger file; see docs/formats.md. Level 1 is no faster and larger.
+  // zlib level 1 instead of OpenEXR's default 4 for this picture: on a 720-frame clip the
+  // encode at 640 x 400 took about 10 % less time than at level 2 for a 4 % larger file,
+  // and level 4 took 1.5x as long as level 2 (800 x 480) for an 11 % smaller file; see
+  // docs/formats.md.
   header.zipCompressionLevel() = kTrajectoryZipLevel;
   const Imf::PixelType type = exr_detail::to_imf(options.pixel);
   for (const char* c : {"R", "G", "B"}) header.channels().insert(c, Imf::Channel(type));

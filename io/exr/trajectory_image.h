@@ -58,8 +58,8 @@ struct TrajectoryInput {
 };
 
 struct TrajectoryImageOptions {
-  int width = 800;    // 256..8192
-  int height = 480;   // 200..8192
+  int width = 640;    // 256..8192
+  int height = 400;   // 200..8192
   ExrPixelType pixel = ExrPixelType::Half;
   ExrCompression compression = ExrCompression::Zip;
   ExrWriteVia write_via = ExrWriteVia::TempFile;

@@ -125,8 +125,8 @@ TEST(TrajectoryImage, DrawsBothCurvesContactsAndDistortionsOnADarkBackground) {
   const TrajectoryInput in = synthetic_walk(480, core::deg_to_rad(30.0));
   auto img = render_trajectory_image(in);
   ASSERT_TRUE(img.ok()) << core::format_error(img.error());
-  ASSERT_EQ(img->width, 800);
-  ASSERT_EQ(img->height, 480);
+  ASSERT_EQ(img->width, 640);
+  ASSERT_EQ(img->height, 400);
   const TrajectoryLayout layout = trajectory_detail::trajectory_layout(in, {});
   // Corner: dark background.
   EXPECT_LT(pixel(*img, 2, 2).maxCoeff(), 0.02f);
@@ -350,7 +350,7 @@ TEST(TrajectoryImage, WritesAnExrThatOiiotoolConvertsToPng) {
   EXPECT_EQ(png_bytes->substr(1, 3), "PNG");
   // oiiotool reports the size and channels of what it wrote.
   const std::string info = test::run_command("/usr/bin/oiiotool --info '" + png + "' 2>&1", &status);
-  EXPECT_NE(info.find("800 x  480, 3 channel"), std::string::npos) << info;
+  EXPECT_NE(info.find("640 x  400, 3 channel"), std::string::npos) << info;
   // The PNG is sRGB-encoded: its background is the designed sRGB value (0.07 = 18/255),
   // not the linear value stored in the EXR (0.006 = 2/255).
   const std::string corner = test::run_command(
@@ -383,7 +383,7 @@ TEST(TrajectoryImage, EncodedBytesAreTheWrittenFileAndOpenImageIoReadsTheStrips)
   int status = 0;
   const std::string info = test::run_command("/usr/bin/oiiotool --info -v '" + path + "' 2>&1", &status);
   ASSERT_EQ(status, 0) << info;
-  EXPECT_NE(info.find("800 x  480, 3 channel, half openexr"), std::string::npos) << info;
+  EXPECT_NE(info.find("640 x  400, 3 channel, half openexr"), std::string::npos) << info;
   EXPECT_NE(info.find("footfall:kind: \"trajectoryImage\""), std::string::npos) << info;
   EXPECT_NE(info.find("footfall:title: \"STANDING\""), std::string::npos) << info;
   const TrajectoryLayout layout = trajectory_detail::trajectory_layout(in, {});
