@@ -161,7 +161,7 @@ int main(int argc, char** argv) {
     benchmark::RegisterBenchmark(("render/" + c.name).c_str(), [in](benchmark::State& s) {
       run(s, *in, Mode::Render, ExrCompression::Zip);
     })->Unit(benchmark::kMillisecond);
-    for (ExrCompression z : {ExrCompression::Rle, ExrCompression::Zips, ExrCompression::Zip, ExrCompression::Piz}) {
+    for (ExrCompression z : {ExrCompression::None, ExrCompression::Rle, ExrCompression::Zips, ExrCompression::Zip, ExrCompression::Piz}) {
       const std::string zname = std::string(io::exr_compression_name(z));
       benchmark::RegisterBenchmark(("encode/" + zname + "/" + c.name).c_str(),
                                    [in, z](benchmark::State& s) { run(s, *in, Mode::Encode, z); })
