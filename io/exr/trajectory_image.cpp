@@ -1,7 +1,9 @@
 #include "io/exr/trajectory_image.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
 
 #include <Imath/half.h>
 #include <OpenEXR/ImfChannelList.h>
@@ -18,7 +20,7 @@ using core::ErrorCode;
 using core::make_error;
 using trajectory_detail::Canvas;
 
-constexpr int kTrajectoryZipLevel = 2;  // for ZIP and ZIPS; see make_part
+constexpr int kTrajectoryZipLevel = 1;  // for ZIP and ZIPS; see make_part
 
 core::Status check(const TrajectoryInput& in, const TrajectoryImageOptions& o) {
   auto bad = [](const std::string& m) { return make_error(ErrorCode::InvalidArgument, "", 0, 0, m); };
@@ -65,24 +67,19 @@ core::Status check(const TrajectoryInput& in, const TrajectoryImageOptions& o) {
   return core::Ok{};
 }
 
-// The canvas's sRGB pixels, linearised, as T (float or half). Most pixels share a few
-// colours (backgrounds, grid, flat strips), so remembering the last conversion of each
-// channel skips almost every pow: the same values, fewer calls.
+// The canvas's 8-bit sRGB pixels, linearised, as T (float or half): one table look-up per
+// channel, the table converted to T once.
 template <typename T>
-void linearise(const std::vector<float>& srgb, std::vector<T>* out) {
+void linearise(const std::vector<std::uint8_t>& srgb, std::vector<T>* out) {
+  static const std::array<T, 256> table = [] {
+    std::array<T, 256> t{};
+    const float* linear = trajectory_detail::srgb8_to_linear_table();
+    for (size_t i = 0; i < 256; ++i) t[i] = T(linear[i]);
+    return t;
+  }();
   out->resize(srgb.size());
-  float last_in[3] = {-1.0f, -1.0f, -1.0f};
-  T last_out[3] = {T(0.0f), T(0.0f), T(0.0f)};
-  for (size_t i = 0; i < srgb.size(); i += 3) {
-    for (size_t ch = 0; ch < 3; ++ch) {
-      const float v = srgb[i + ch];
-      if (v != last_in[ch]) {
-        last_in[ch] = v;
-        last_out[ch] = T(trajectory_detail::srgb_to_linear(std::clamp(v, 0.0f, 1.0f)));
-      }
-      (*out)[i + ch] = last_out[ch];
-    }
-  }
+  T* o = out->data();
+  for (size_t i = 0; i < srgb.size(); ++i) o[i] = table[srgb[i]];
 }
 
 // Per-thread buffers of encode and write: the canvas and the linear pixels. Kept between
@@ -104,9 +101,10 @@ exr_detail::PartToWrite make_part(const TrajectoryInput& input, const Trajectory
   Imf::Header& header = part.header;
   header = Imf::Header(window, window, 1.0f, Imath::V2f(0, 0), 1.0f, Imf::INCREASING_Y,
                        exr_detail::to_imf(options.compression));
-  // zlib level 2 instead of OpenEXR's default 4 for this picture: on a 720-frame clip the
-  // whole write of the former 1024 x 512 image took 26 % fewer instructions (callgrind) for
-  // a 5 % larger file; see docs/formats.md. Level 1 is no faster and larger.
+  // zlib level 1 instead of OpenEXR's default 4 for this picture: on a 720-frame clip the
+  // encode at 640 x 400 took about 10 % less time than at level 2 for a 4 % larger file,
+  // and level 4 took 1.5x as long as level 2 (800 x 480) for an 11 % smaller file; see
+  // docs/formats.md.
   header.zipCompressionLevel() = kTrajectoryZipLevel;
   const Imf::PixelType type = exr_detail::to_imf(options.pixel);
   for (const char* c : {"R", "G", "B"}) header.channels().insert(c, Imf::Channel(type));

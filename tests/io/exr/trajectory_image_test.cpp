@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <limits>
 #include <sstream>
+#include <thread>
 
 #include "core/rotation.h"
 #include "io/exr/trajectory_panels.h"
@@ -124,8 +125,8 @@ TEST(TrajectoryImage, DrawsBothCurvesContactsAndDistortionsOnADarkBackground) {
   const TrajectoryInput in = synthetic_walk(480, core::deg_to_rad(30.0));
   auto img = render_trajectory_image(in);
   ASSERT_TRUE(img.ok()) << core::format_error(img.error());
-  ASSERT_EQ(img->width, 800);
-  ASSERT_EQ(img->height, 480);
+  ASSERT_EQ(img->width, 640);
+  ASSERT_EQ(img->height, 400);
   const TrajectoryLayout layout = trajectory_detail::trajectory_layout(in, {});
   // Corner: dark background.
   EXPECT_LT(pixel(*img, 2, 2).maxCoeff(), 0.02f);
@@ -349,7 +350,7 @@ TEST(TrajectoryImage, WritesAnExrThatOiiotoolConvertsToPng) {
   EXPECT_EQ(png_bytes->substr(1, 3), "PNG");
   // oiiotool reports the size and channels of what it wrote.
   const std::string info = test::run_command("/usr/bin/oiiotool --info '" + png + "' 2>&1", &status);
-  EXPECT_NE(info.find("800 x  480, 3 channel"), std::string::npos) << info;
+  EXPECT_NE(info.find("640 x  400, 3 channel"), std::string::npos) << info;
   // The PNG is sRGB-encoded: its background is the designed sRGB value (0.07 = 18/255),
   // not the linear value stored in the EXR (0.006 = 2/255).
   const std::string corner = test::run_command(
@@ -382,7 +383,7 @@ TEST(TrajectoryImage, EncodedBytesAreTheWrittenFileAndOpenImageIoReadsTheStrips)
   int status = 0;
   const std::string info = test::run_command("/usr/bin/oiiotool --info -v '" + path + "' 2>&1", &status);
   ASSERT_EQ(status, 0) << info;
-  EXPECT_NE(info.find("800 x  480, 3 channel, half openexr"), std::string::npos) << info;
+  EXPECT_NE(info.find("640 x  400, 3 channel, half openexr"), std::string::npos) << info;
   EXPECT_NE(info.find("footfall:kind: \"trajectoryImage\""), std::string::npos) << info;
   EXPECT_NE(info.find("footfall:title: \"STANDING\""), std::string::npos) << info;
   const TrajectoryLayout layout = trajectory_detail::trajectory_layout(in, {});
@@ -406,12 +407,36 @@ TEST(TrajectoryImage, EncodedBytesAreTheWrittenFileAndOpenImageIoReadsTheStrips)
   EXPECT_FALSE(is_green(read_pixel(quarter, mid_y))) << read_pixel(quarter, mid_y).transpose();
   EXPECT_TRUE(is_green(read_pixel(three_quarters, mid_y))) << read_pixel(three_quarters, mid_y).transpose();
   EXPECT_FALSE(is_green(read_pixel(three_quarters, (left.y0 + left.y1) / 2)));
-  // The green is the palette's: sRGB (0.35, 0.95, 0.45) linearised, to half precision.
+  // The green is the palette's: sRGB (0.35, 0.95, 0.45), drawn as the 8-bit codes (89, 242,
+  // 115) and linearised, to half precision.
   const Eigen::Vector3f g = read_pixel(three_quarters, mid_y);
-  EXPECT_NEAR(g.x(), 0.1005f, 2e-3f);
-  EXPECT_NEAR(g.y(), 0.8900f, 2e-3f);
-  EXPECT_NEAR(g.z(), 0.1706f, 2e-3f);
+  EXPECT_NEAR(g.x(), 0.09990f, 1e-4f);
+  EXPECT_NEAR(g.y(), 0.88792f, 5e-4f);
+  EXPECT_NEAR(g.z(), 0.17144f, 1e-4f);
   fs::remove_all(dir);
+}
+
+// A thread keeps its canvas between images, and the canvas clears its per-pixel stroke
+// coverage only when the size changes (every stroke leaves it zero): so an image must come
+// out byte for byte the same whatever the thread drew before it, at the same or another size.
+TEST(TrajectoryImage, BytesDoNotDependOnTheImagesDrawnBefore) {
+  const TrajectoryInput walk = synthetic_walk(480, core::deg_to_rad(30.0));
+  TrajectoryInput still = standing(300);
+  still.title = "STANDING";
+  std::string first_thread;  // the first image of a thread
+  std::thread([&] { first_thread = encode_trajectory_image(walk).value(); }).join();
+  auto first = encode_trajectory_image(walk);
+  ASSERT_TRUE(first.ok()) << core::format_error(first.error());
+  TrajectoryImageOptions other_size;
+  other_size.width = 300;
+  other_size.height = 220;
+  for (const TrajectoryImageOptions& between : {TrajectoryImageOptions{}, other_size}) {
+    ASSERT_TRUE(encode_trajectory_image(still, between).ok());
+    auto again = encode_trajectory_image(walk);
+    ASSERT_TRUE(again.ok());
+    EXPECT_TRUE(again.value() == first.value()) << "after an image of " << between.width << " x " << between.height;
+  }
+  EXPECT_TRUE(first_thread == first.value()) << "the first image of a thread differs";
 }
 
 }  // namespace
