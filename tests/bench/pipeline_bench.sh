@@ -86,6 +86,11 @@ print(f"{label}: clips {man['counts']['clips']} (converted {man['counts']['conve
 st = {k: v for k, v in log["stage_thread_seconds"].items() if v > 0}; total = sum(st.values())
 print("    stage thread-seconds (last run): " +
       ", ".join(f"{k} {v:.2f} ({100 * v / total:.0f} %, {tf / v / 1000:.0f} k/s)" for k, v in st.items()))
+if "tensor_encode" in st:
+    # The encoder alone, on the same tensors in the same run, against the run end to end.
+    enc = tf / st["tensor_encode"]; e2e = tf / wall / log["threads"]
+    print(f"    encoder alone {enc / 1000:.1f} k frames x targets / s per thread; end to end {e2e / 1000:.1f} k "
+          f"per thread = {100 * e2e / enc:.0f} % of it (last run's encoder time, median wall)")
 PY
 }
 
