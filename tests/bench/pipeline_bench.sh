@@ -136,11 +136,17 @@ if [ "${DOUBLED:-1}" != 0 ]; then
   cp -r "$data" "$out/data2"
   make_config all "" "$out/all.yaml"
   for ((i = 0; i < runs; i++)); do
-    one_run "$exe" "$out/all.yaml" "$out/new" "single-all-2" 2 "$data"
-    one_run "$exe" "$out/all.yaml" "$out/new" "doubled-all-2" 2 "$data" "$out/data2"
+    one_run "$exe" "$out/all.yaml" "$out/single" "single-all-2" 2 "$data"
+    one_run "$exe" "$out/all.yaml" "$out/doubled" "doubled-all-2" 2 "$data" "$out/data2"
   done
-  report "single-all-2" "$out/new"
-  report "doubled-all-2" "$out/new"
+  report "single-all-2" "$out/single"
+  report "doubled-all-2" "$out/doubled"
+  "$py" - "$out/single-all-2.txt" "$out/doubled-all-2.txt" <<'PY'
+import statistics, sys
+rss = lambda p: statistics.median(float(l.split()[1]) for l in open(p) if l.strip())
+print(f"  peak RSS, corpus doubled: {rss(sys.argv[1]) / 1024:.0f} -> {rss(sys.argv[2]) / 1024:.0f} MiB "
+      f"({100 * (rss(sys.argv[2]) / rss(sys.argv[1]) - 1):+.0f} %)")
+PY
   rm -rf "$out/data2"
 fi
 

@@ -1,4 +1,6 @@
 // footfall: converts motion-capture libraries into retargeted, training-ready data.
+#include <malloc.h>
+
 #include <algorithm>
 #include <iostream>
 #include <map>
@@ -13,6 +15,12 @@ std::vector<Command>& commands() {
 }  // namespace footfall::cli
 
 int main(int argc, char** argv) {
+  // Blocks of 1 MiB and more (whole-clip arrays, encoded EXR files) are mapped and go back
+  // to the system when freed. A fixed threshold also stops glibc from raising it after the
+  // first large free, after which such blocks would come from the heap and fragment it: a
+  // run's peak memory would then grow with the corpus instead of staying at what the clips
+  // in flight need (docs/benchmarks.md).
+  mallopt(M_MMAP_THRESHOLD, 1 << 20);
   using footfall::cli::commands;
   CLI::App app{"footfall: lower-limb-vector retargeting of whole motion-capture libraries"};
   app.set_version_flag("--version", std::string("footfall ") + FOOTFALL_VERSION);
