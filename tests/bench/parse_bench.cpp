@@ -118,10 +118,11 @@ double scanner_floor_pass(const std::vector<File>& files) {
 }
 
 #if FOOTFALL_HAVE_ASSIMP
-double assimp_pass(const std::vector<File>& files) {
+// importer: built once, outside the timed passes (its construction registers every format
+// loader and post-process step, which is not the cost of reading a file).
+double assimp_pass(Assimp::Importer& importer, const std::vector<File>& files) {
   double sum = 0.0;
   for (const File& f : files) {
-    Assimp::Importer importer;
     const aiScene* scene = importer.ReadFileFromMemory(f.bytes.data(), f.bytes.size(), 0, "bvh");
     if (!scene || scene->mNumAnimations == 0) {
       std::fprintf(stderr, "assimp failed on %s: %s\n", f.path.c_str(), importer.GetErrorString());
@@ -185,7 +186,8 @@ int main(int argc, char** argv) {
   readers.push_back({"floor: std::from_chars loop", [&] { return from_chars_floor_pass(files); }, {}, 0.0});
   readers.push_back({"footfall scanner in the floor loop", [&] { return scanner_floor_pass(files); }, {}, 0.0});
 #if FOOTFALL_HAVE_ASSIMP
-  readers.push_back({"assimp ReadFileFromMemory", [&] { return assimp_pass(files); }, {}, 0.0});
+  Assimp::Importer importer;
+  readers.push_back({"assimp ReadFileFromMemory", [&] { return assimp_pass(importer, files); }, {}, 0.0});
 #endif
   const std::vector<Measurement> results = measure_interleaved(std::move(readers), reps);
   std::printf("| reader | median s/pass | MB/s | frames/s | best MB/s |\n|---|---:|---:|---:|---:|\n");
