@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 #include <oneapi/tbb/parallel_for.h>
+#include <oneapi/tbb/task_arena.h>
 
 #include "core/proportions.h"
 #include "pipeline/artefacts.h"
@@ -269,7 +270,7 @@ io::ClipEntry clip_entry(const RunContext& ctx, const ParsedClip& clip) {
 void convert(const RunContext& ctx, ItemBufferStore& buffers, const ParsedClip& clip, ClipOutcome& job) {
   const size_t n_variants = ctx.variants.size();
   std::vector<ItemResult> items(ctx.targets.size() * n_variants);
-  tbb::parallel_for(size_t{0}, items.size(), [&](size_t i) {
+  const auto convert_one = [&](size_t i) {
     try {
       convert_item(ctx, clip, ctx.targets[i / n_variants], ctx.variants[i % n_variants], buffers.local(), &items[i]);
     } catch (const std::exception& e) {
@@ -279,7 +280,11 @@ void convert(const RunContext& ctx, ItemBufferStore& buffers, const ParsedClip& 
       items[i].error = core::make_error(core::ErrorCode::Internal, job.task.path, 0, 0, "unknown exception");
       items[i].stage = "internal";
     }
-  });
+  };
+  // Isolated: a thread waiting for this clip's items takes only this clip's items, never
+  // another clip's ConvertStage, so at most `threads` clips hold their items' results at
+  // once and peak memory stays at what those clips need, however long the corpus.
+  tbb::this_task_arena::isolate([&] { tbb::parallel_for(size_t{0}, items.size(), convert_one); });
   io::ClipEntry entry = clip_entry(ctx, clip);
   std::vector<std::string> clip_written;
   if (std::none_of(items.begin(), items.end(), [](const ItemResult& it) { return it.error.has_value(); })) {

@@ -119,7 +119,7 @@ for s in $sets; do
     fi
   done
   case " $threads " in
-    *" 1 "*" 2 "*)
+    *" 1 2 "*)
       "$py" - "$out/new-$s-1.txt" "$out/new-$s-2.txt" "$s" <<'PY'
 import statistics, sys
 med = lambda p: statistics.median(float(l.split()[0]) for l in open(p) if l.strip())
