@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The README's demo: installs the Debian packages, builds the release preset and converts
 # the bundled data/ samples with configs/demo.yaml into out/demo/ (manifest.json,
-# summary.csv, report.md, run-log.json and one folder per clip / target / method).
+# summary.csv, report.md, run-log.json, and per clip motion.exr, trajectory.exr and stats.json
+# holding every target x method, with the BVH files under <clip>/<target>/<method>/).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/install-deps.sh
