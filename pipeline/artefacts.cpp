@@ -1,5 +1,7 @@
 #include "pipeline/artefacts.h"
 
+#include "io/exr/exr_multipart.h"
+
 namespace footfall::pipeline {
 
 // Each defined in its own file under pipeline/artefacts/.
@@ -24,6 +26,23 @@ core::Result<std::string> ArtefactWriter::combine(const RunContext&, const Parse
                                                   StageTimes*) const {
   return core::make_error(core::ErrorCode::Internal, clip.outcome.task.path, 0, 0,
                           "artefact '" + std::string(name()) + "' has no per-clip file");
+}
+
+core::Result<std::string> join_exr_items(const ParsedClip& clip, std::span<const ItemFile> items, const char* what,
+                                         StageTimes* times) {
+  const auto t0 = Clock::now();
+  std::vector<io::NamedExr> parts;
+  parts.reserve(items.size());
+  for (const ItemFile& item : items) parts.push_back({item.name, item.bytes});
+  auto bytes = io::assemble_multipart_exr(parts);
+  times->assemble_s += seconds_since(t0);
+  if (!bytes.ok()) {
+    core::Error e = bytes.error();
+    e.file = clip.outcome.task.path;
+    e.message = std::string(what) + ": " + e.message;
+    return e;
+  }
+  return std::move(*bytes);
 }
 
 const core::GlobalPoses& ArtefactInput::poses() const {

@@ -7,7 +7,6 @@
 // (encoded and checked in memory) first, and files are written only when all are ready.
 #pragma once
 
-#include <functional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -38,12 +37,10 @@ struct ArtefactInput {
   const core::GlobalPoses& poses() const;
 };
 
-// What a writer made ready: the file's bytes, or (for a file drawn as it is written, such
-// as the trajectory image) a function that writes it to the path it is given.
+// What a writer made ready: the file's name and bytes.
 struct PreparedFile {
   std::string file_name;  // e.g. "motion.exr"
   std::string bytes;
-  std::function<core::Status(const std::string& path)> write;  // set: streamed, bytes unused
 };
 
 // One item's prepared file, on its way into the clip's file (per-clip layout).
@@ -59,8 +56,8 @@ class ArtefactWriter {
   // The config's spelling (outputs.artefacts), e.g. "tensor".
   virtual std::string_view name() const = 0;
   // Prepares the artefact; adds the time spent to its field of *times. Errors name the
-  // clip's file and say which target and method. In the per-clip layout an artefact with
-  // a clip_file() gives bytes (no streamed write): combine() joins them.
+  // clip's file and say which target and method. In the per-clip layout combine() joins
+  // the bytes of an artefact with a clip_file().
   virtual core::Result<PreparedFile> prepare(const ArtefactInput& in, StageTimes* times) const = 0;
   // The per-clip layout's file (OUT/<id>/<clip_file>), or "" for an artefact that stays a
   // file per target x method in every layout.
@@ -71,6 +68,13 @@ class ArtefactWriter {
   virtual core::Result<std::string> combine(const RunContext& ctx, const ParsedClip& clip,
                                             std::span<const ItemFile> items, StageTimes* times) const;
 };
+
+// combine() of an EXR artefact: the items' files as one multi-part file, each item's parts
+// renamed "<item name>/<part>" and their compressed chunks copied as they are (no
+// re-encoding; io/exr/exr_multipart.h). what names the artefact in errors ("motion
+// tensors"); the time goes to times->assemble_s.
+core::Result<std::string> join_exr_items(const ParsedClip& clip, std::span<const ItemFile> items, const char* what,
+                                         StageTimes* times);
 
 // Every registered artefact, in registration order (the order outputs are listed in).
 std::span<const ArtefactWriter* const> artefact_writers();

@@ -133,15 +133,12 @@ bool retarget_item(const RunContext& ctx, const ParsedClip& clip, const Resolved
   return true;
 }
 
-// Prepares every configured artefact of the item, then writes them (streamed files
-// last); outputs are listed in registration order.
+// Prepares every configured artefact of the item, then writes them (in registration
+// order, which is the order they are listed in); in the per-clip layout the files that go
+// into the clip's files are held for write_clip_files instead.
 void export_item(const ArtefactInput& in, const std::string& dir, ItemResult* out) {
   out->stage = "export";
-  struct Ready {
-    size_t order;
-    PreparedFile file;
-  };
-  std::vector<Ready> ready;
+  std::vector<PreparedFile> ready;
   const auto& writers = artefact_writers();
   for (size_t w = 0; w < writers.size(); ++w) {
     if (!wanted(in.ctx, *writers[w])) continue;
@@ -151,42 +148,22 @@ void export_item(const ArtefactInput& in, const std::string& dir, ItemResult* ou
       return;
     }
     if (in_clip_file(in.ctx, *writers[w])) {
-      if (file->write) {  // a writer that streams has no bytes to join
-        out->error = core::make_error(core::ErrorCode::Internal, in.clip.outcome.task.path, 0, 0,
-                                      "artefact '" + std::string(writers[w]->name()) + "' gave no bytes for its clip file");
-        return;
-      }
       out->held.emplace_back(w, std::move(file->bytes));
-      continue;
-    }
-    ready.push_back({w, std::move(*file)});
-  }
-  std::stable_partition(ready.begin(), ready.end(), [](const Ready& r) { return !r.file.write; });
-  std::vector<std::pair<size_t, io::OutputFile>> listed;
-  for (Ready& r : ready) {
-    const std::string rel = dir + r.file.file_name;
-    core::Result<io::OutputFile> f = io::OutputFile{};
-    if (r.file.write) {
-      std::error_code ec;
-      fs::create_directories((in.ctx.out_dir / rel).parent_path(), ec);
-      const core::Status st = r.file.write((in.ctx.out_dir / rel).string());
-      if (st.ok()) out->written.push_back(rel);
-      const auto t0 = Clock::now();
-      f = st.ok() ? hash_output(in.ctx, rel) : core::Result<io::OutputFile>(st.error());
-      out->times.write_s += seconds_since(t0);
     } else {
-      f = write_output(in.ctx, rel, r.file.bytes, &out->times.write_s);
-      if (f.ok()) out->written.push_back(rel);
-      std::string().swap(r.file.bytes);
+      ready.push_back(std::move(*file));
     }
+  }
+  for (PreparedFile& file : ready) {
+    const std::string rel = dir + file.file_name;
+    auto f = write_output(in.ctx, rel, file.bytes, &out->times.write_s);
+    std::string().swap(file.bytes);
     if (!f.ok()) {
       out->error = f.error();
       return;
     }
-    listed.emplace_back(r.order, std::move(*f));
+    out->written.push_back(rel);
+    out->outputs.push_back(std::move(*f));
   }
-  std::stable_sort(listed.begin(), listed.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-  for (auto& [order, file] : listed) out->outputs.push_back(std::move(file));
   out->stage = "record";
 }
 

@@ -13,7 +13,7 @@ class BvhArtefact final : public ArtefactWriter {
     const auto t0 = Clock::now();
     std::string text = io::format_bvh(in.result().skeleton, in.result().motion);
     times->bvh_s += seconds_since(t0);
-    return PreparedFile{"retargeted.bvh", std::move(text), {}};
+    return PreparedFile{"retargeted.bvh", std::move(text)};
   }
 };
 

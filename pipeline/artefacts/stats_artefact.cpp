@@ -11,11 +11,11 @@ class StatsArtefact final : public ArtefactWriter {
  public:
   std::string_view name() const override { return "stats"; }
   core::Result<PreparedFile> prepare(const ArtefactInput& in, StageTimes* times) const override {
-    if (in.ctx.cfg->outputs.layout == OutputLayout::PerClip) return PreparedFile{"stats.json", {}, {}};  // combine() writes
+    if (in.ctx.cfg->outputs.layout == OutputLayout::PerClip) return PreparedFile{"stats.json", {}};  // combine() writes
     const auto t0 = Clock::now();
     std::string text = io::format_stats_json(in.stats);
     times->stats_s += seconds_since(t0);
-    return PreparedFile{"stats.json", std::move(text), {}};
+    return PreparedFile{"stats.json", std::move(text)};
   }
   std::string_view clip_file() const override { return "stats.json"; }
   core::Result<std::string> combine(const RunContext&, const ParsedClip&, std::span<const ItemFile> items,

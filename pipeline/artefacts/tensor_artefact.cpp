@@ -2,7 +2,6 @@
 // rotation per frame, plus per-frame channels (root, contacts, flags, reachability). One
 // file per target x method, or (per-clip layout) one OUT/<id>/motion.exr holding each
 // target x method's tensor as the parts "<target>/<method>/joints" and ".../frames".
-#include "io/exr/exr_multipart.h"
 #include "io/exr/motion_tensor.h"
 #include "pipeline/artefacts.h"
 
@@ -73,25 +72,13 @@ class TensorArtefact final : public ArtefactWriter {
       e.message = "target '" + in.target.name + "', " + in.variant.label + ": motion tensor: " + e.message;
       return e;
     }
-    return PreparedFile{"motion.exr", std::move(*bytes), {}};
+    return PreparedFile{"motion.exr", std::move(*bytes)};
   }
   std::string_view clip_file() const override { return "motion.exr"; }
   // The items' encoded tensors, their compressed chunks copied as they are (no re-encoding).
   core::Result<std::string> combine(const RunContext&, const ParsedClip& clip, std::span<const ItemFile> items,
                                     StageTimes* times) const override {
-    const auto t0 = Clock::now();
-    std::vector<io::NamedExr> parts;
-    parts.reserve(items.size());
-    for (const ItemFile& item : items) parts.push_back({item.name, item.bytes});
-    auto bytes = io::assemble_multipart_exr(parts);
-    times->assemble_s += seconds_since(t0);
-    if (!bytes.ok()) {
-      core::Error e = bytes.error();
-      e.file = clip.outcome.task.path;
-      e.message = "motion tensors: " + e.message;
-      return e;
-    }
-    return std::move(*bytes);
+    return join_exr_items(clip, items, "motion tensors", times);
   }
 };
 

@@ -1,7 +1,6 @@
 // `trajectory`: trajectory.exr, heel and toe heights over time and paths from above, the
 // source (scaled) against the result (docs/formats.md). One image per target x method, or
 // (per-clip layout) one OUT/<id>/trajectory.exr with each as the part "<target>/<method>".
-#include "io/exr/exr_multipart.h"
 #include "io/exr/trajectory_image.h"
 #include "pipeline/artefacts.h"
 
@@ -71,25 +70,13 @@ class TrajectoryArtefact final : public ArtefactWriter {
       e.message = "target '" + in.target.name + "', " + in.variant.label + ": trajectory image: " + e.message;
       return e;
     }
-    return PreparedFile{"trajectory.exr", std::move(*bytes), {}};
+    return PreparedFile{"trajectory.exr", std::move(*bytes)};
   }
   std::string_view clip_file() const override { return "trajectory.exr"; }
   // The items' images as the parts "<target>/<method>", compressed chunks copied as they are.
   core::Result<std::string> combine(const RunContext&, const ParsedClip& clip, std::span<const ItemFile> items,
                                     StageTimes* times) const override {
-    const auto t0 = Clock::now();
-    std::vector<io::NamedExr> parts;
-    parts.reserve(items.size());
-    for (const ItemFile& item : items) parts.push_back({item.name, item.bytes});
-    auto bytes = io::assemble_multipart_exr(parts);
-    times->assemble_s += seconds_since(t0);
-    if (!bytes.ok()) {
-      core::Error e = bytes.error();
-      e.file = clip.outcome.task.path;
-      e.message = "trajectory images: " + e.message;
-      return e;
-    }
-    return std::move(*bytes);
+    return join_exr_items(clip, items, "trajectory images", times);
   }
 };
 
