@@ -4,7 +4,7 @@
 set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config
-  libeigen3-dev libtbb-dev libopenexr-dev
+  libeigen3-dev libtbb-dev libopenexr-dev libdeflate-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfmt-dev libfast-float-dev libssl-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev

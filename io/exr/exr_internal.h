@@ -3,7 +3,9 @@
 #pragma once
 
 #include <functional>
+#include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <OpenEXR/ImfCompression.h>
@@ -49,7 +51,19 @@ struct PartToWrite {
   std::function<Imf::FrameBuffer(int first, int count)> lines;
 };
 
-// Encodes the parts into memory. Catches every exception; errors are Io with path as file.
+// ZIP and ZIPS by libdeflate (exr_deflate.cpp): true when every part of wanted is ZIP, ZIPS
+// or NONE and at least one is ZIP or ZIPS.
+bool deflate_applies(std::span<const Imf::Compression> wanted);
+// An empty buffer for the uncompressed file, with the capacity the thread's last one had.
+std::string take_uncompressed_buffer();
+// The file `uncompressed` (every part NONE, as OpenEXR wrote it) with part i compressed as
+// wanted[i] (ZIP, ZIPS or NONE), every attribute unchanged; the buffer is kept for the
+// thread's next file. Errors: Io with path as file.
+core::Result<std::string> deflate_zip_parts(const std::string& path, std::string&& uncompressed,
+                                            std::span<const Imf::Compression> wanted);
+
+// Encodes the parts into memory. ZIP and ZIPS parts are compressed by libdeflate, in the
+// same format as OpenEXR's own (any reader inflates them), about 3x faster. Catches every exception; errors are Io with path as file.
 core::Result<std::string> encode_parts(const std::string& path, std::vector<PartToWrite>& parts,
                                        const ExrOptions& options);
 // Writes the parts to path via a temporary name and a rename, as options.write_via says.

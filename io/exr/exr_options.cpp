@@ -125,7 +125,14 @@ core::Error io_error(const std::string& path, const std::string& what) {
 core::Result<std::string> encode_parts(const std::string& path, std::vector<PartToWrite>& parts,
                                        const ExrOptions& options) {
   try {
+    std::vector<Imf::Compression> wanted;
+    for (const auto& p : parts) wanted.push_back(p.header.compression());
+    const bool deflate = deflate_applies(wanted);
     MemoryOStream stream;
+    if (deflate) {
+      stream.bytes() = take_uncompressed_buffer();
+      for (auto& p : parts) p.header.compression() = Imf::NO_COMPRESSION;
+    }
     // Reserve what the pixels take uncompressed, plus headers and offset tables: one
     // allocation instead of a chain of doublings and copies.
     size_t estimate = 64 * 1024;
@@ -140,7 +147,9 @@ core::Result<std::string> encode_parts(const std::string& path, std::vector<Part
     }
     stream.bytes().reserve(estimate);
     write_all(static_cast<Imf::OStream&>(stream), parts, std::max(0, options.threads));
-    return std::move(stream.bytes());
+    if (!deflate) return std::move(stream.bytes());
+    for (size_t i = 0; i < parts.size(); ++i) parts[i].header.compression() = wanted[i];
+    return deflate_zip_parts(path, std::move(stream.bytes()), wanted);
   } catch (const std::exception& e) {
     return io_error(path, e.what());
   } catch (...) {
@@ -150,7 +159,10 @@ core::Result<std::string> encode_parts(const std::string& path, std::vector<Part
 
 core::Status write_parts(const std::string& path, std::vector<PartToWrite>& parts,
                          const ExrOptions& options) {
-  if (options.write_via == ExrWriteVia::Memory) {
+  std::vector<Imf::Compression> wanted;
+  for (const auto& p : parts) wanted.push_back(p.header.compression());
+  // ZIP by libdeflate needs the whole file in memory (encode_parts).
+  if (options.write_via == ExrWriteVia::Memory || deflate_applies(wanted)) {
     auto bytes = encode_parts(path, parts, options);
     if (!bytes.ok()) return bytes.error();
     return write_file_atomic(path, bytes.value());

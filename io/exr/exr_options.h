@@ -32,7 +32,8 @@ inline constexpr core::EnumName<ExrCompression> kExrCompressionNames[] = {
 // rename it into place, so a killed run never leaves a file that looks finished.
 enum class ExrWriteVia {
   TempFile,  // OpenEXR streams into the temporary file, then rename (default: faster, and
-             // memory stays at one pixel block; docs/formats.md has the measurements)
+             // memory stays at one pixel block; docs/formats.md has the measurements).
+             // ZIP and ZIPS files are always encoded in memory (libdeflate, exr_internal.h).
   Memory,    // encode the whole file into memory, then write_file_atomic
 };
 

@@ -20,8 +20,6 @@ using core::ErrorCode;
 using core::make_error;
 using trajectory_detail::Canvas;
 
-constexpr int kTrajectoryZipLevel = 1;  // for ZIP and ZIPS; see make_part
-
 core::Status check(const TrajectoryInput& in, const TrajectoryImageOptions& o) {
   auto bad = [](const std::string& m) { return make_error(ErrorCode::InvalidArgument, "", 0, 0, m); };
   if (o.width < 256 || o.width > 8192 || o.height < 200 || o.height > 8192) {
@@ -101,11 +99,8 @@ exr_detail::PartToWrite make_part(const TrajectoryInput& input, const Trajectory
   Imf::Header& header = part.header;
   header = Imf::Header(window, window, 1.0f, Imath::V2f(0, 0), 1.0f, Imf::INCREASING_Y,
                        exr_detail::to_imf(options.compression));
-  // zlib level 1 instead of OpenEXR's default 4 for this picture: on a 720-frame clip the
-  // encode at 640 x 400 took about 10 % less time than at level 2 for a 4 % larger file,
-  // and level 4 took 1.5x as long as level 2 (800 x 480) for an 11 % smaller file; see
-  // docs/formats.md.
-  header.zipCompressionLevel() = kTrajectoryZipLevel;
+  // ZIP and ZIPS chunks are compressed by libdeflate at its fastest level, as the tensor's
+  // (exr_internal.h, encode_parts); docs/formats.md has the measurements.
   const Imf::PixelType type = exr_detail::to_imf(options.pixel);
   for (const char* c : {"R", "G", "B"}) header.channels().insert(c, Imf::Channel(type));
   header.insert("footfall:kind", Imf::StringAttribute("trajectoryImage"));

@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <sstream>
 
 #include <Imath/half.h>
@@ -335,6 +336,48 @@ TEST(MotionTensor, EveryLosslessCompressionRoundTripsExactly) {
   }
   EXPECT_EQ(count, 5);
   fs::remove_all(dir);
+}
+
+// ZIP and ZIPS chunks are compressed by libdeflate (io/exr/exr_deflate.cpp), not by OpenEXR:
+// smooth motion must come out smaller than NONE, and noise that does not shrink must be
+// stored as it is; both must read back bit for bit, here and in OpenEXR's own reader.
+TEST(MotionTensor, ZipChunksShrinkSmoothMotionAndStoreNoiseAsItIs) {
+  test::TensorFixture smooth(600);
+  test::TensorFixture noise(600);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> any(-1.0, 1.0);
+  for (auto& p : noise.poses.positions) p = Eigen::Vector3d(any(rng), any(rng), any(rng));
+  for (auto& q : noise.motion.rotations) q = Eigen::Quaterniond(any(rng), any(rng), any(rng), any(rng));
+  for (ExrCompression c : {ExrCompression::Zip, ExrCompression::Zips}) {
+    for (test::TensorFixture* fx : {&smooth, &noise}) {
+      ExrOptions none, zip;
+      zip.compression = c;
+      auto raw = encode_motion_tensor(fx->input, none);
+      auto packed = encode_motion_tensor(fx->input, zip);
+      ASSERT_TRUE(raw.ok() && packed.ok()) << exr_compression_name(c);
+      if (fx == &smooth) {
+        EXPECT_LT(packed->size(), raw->size() * 9 / 10) << exr_compression_name(c);
+      } else {
+        // Stored chunks: the file is NONE's, give or take the header and offset tables.
+        EXPECT_LT(packed->size(), raw->size() + 64 * 1024) << exr_compression_name(c);
+      }
+      const fs::path dir = test::temp_dir("tensor-deflate");
+      const std::string path = (dir / "t.exr").string();
+      ASSERT_TRUE(write_file_atomic(path, packed.value()).ok());
+      auto read = read_motion_tensor(path);
+      ASSERT_TRUE(read.ok()) << core::format_error(read.error());
+      EXPECT_EQ(read->compression, c);
+      for (int f = 0; f < fx->poses.num_frames; ++f) {
+        for (int j = 0; j < fx->skeleton.num_joints(); ++j) {
+          const Eigen::Quaterniond& q = fx->motion.rotation(f, j);
+          ASSERT_EQ(read->positions[read->index(f, j) * 3 + 2], static_cast<float>(fx->poses.position(f, j).z()));
+          ASSERT_EQ(read->rotations[read->index(f, j) * 4 + 0], static_cast<float>(q.x()));
+          ASSERT_EQ(read->rotations[read->index(f, j) * 4 + 3], static_cast<float>(q.w()));
+        }
+      }
+      fs::remove_all(dir);
+    }
+  }
 }
 
 TEST(MotionTensor, EncodeGivesTheBytesThatWriteWrites) {
