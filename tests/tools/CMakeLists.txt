@@ -47,3 +47,9 @@ add_test(NAME cli.retarget_output_paths_stdout_links_fifos_devices_folders
 
 # GoogleTest runs of the CLI (tests/tools/*_test.cpp) are the footfall_tools_tests binary
 # of tests/CMakeLists.txt.
+
+# A full disk (a small tmpfs the script mounts; skipped without root): clear errors, a
+# manifest that agrees with the disk, and an incremental run that recovers.
+add_test(NAME cli.run_full_disk_then_incremental_recovers
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/full_disk_test.sh $<TARGET_FILE:footfall> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.run_full_disk_then_incremental_recovers PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
