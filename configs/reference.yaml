@@ -207,3 +207,12 @@ run:
   fail_fast: false
   # Skip clips whose input files and config hash are unchanged since the last run.
   incremental: false
+
+limits:
+  # A clip with more source frames (after trimming and resampling) fails at stage
+  # "limits" instead of being converted; 0 = no limit.
+  frames_per_clip: 0
+  # A clip still running this many wall seconds after its parse began fails at stage
+  # "limits"; checked before each target x method and before its files are written (a step
+  # already running is not interrupted); 0 = no limit.
+  seconds_per_clip: 0

@@ -26,6 +26,7 @@ std::string_view error_code_name(ErrorCode code) {
     case ErrorCode::Mapping: return "mapping";
     case ErrorCode::Config: return "config";
     case ErrorCode::InvalidArgument: return "invalid_argument";
+    case ErrorCode::LimitExceeded: return "limit_exceeded";
     case ErrorCode::Internal: return "internal";
   }
   return "unknown";

@@ -38,6 +38,7 @@ enum class ErrorCode {
   Mapping,            // a joint map that names missing joints
   Config,             // a configuration error (the file is the config)
   InvalidArgument,    // a caller-supplied option out of range
+  LimitExceeded,      // a clip over a limit the caller set (a run's `limits:`)
   Internal,           // a bug caught at a boundary
 };
 

@@ -186,6 +186,19 @@ struct RunOptions {
   bool operator==(const RunOptions&) const = default;
 };
 
+// `limits:` what a clip may take before the run gives up on it and reports it failed
+// (stage "limits"), so that a pathological clip is a failure, not a stall. 0 = no limit.
+// Not part of the config fingerprint: they decide whether a clip is converted, never what
+// a converted clip's outputs hold.
+struct LimitsConfig {
+  std::int64_t frames_per_clip = 0;  // source frames after trimming and resampling
+  // Wall seconds from the start of the clip's parse. Checked before each target x method
+  // and before the clip's files are written: a step already running is not interrupted.
+  double seconds_per_clip = 0.0;
+
+  bool operator==(const LimitsConfig&) const = default;
+};
+
 // Where a loaded config came from; not part of the settings.
 struct SourceMark {
   int line = 0, column = 0;  // 1-based
@@ -206,6 +219,7 @@ struct RunConfig {
   core::MetricThresholds metrics;
   OutputsConfig outputs;
   RunOptions run;
+  LimitsConfig limits;
   ConfigSource source;
 };
 

@@ -435,12 +435,27 @@ constexpr Field<RunOptions> kRunFields[] = {
 };
 static_assert(complete(kRunFields));
 
+constexpr Field<LimitsConfig> kLimitsFields[] = {
+    {"frames_per_clip",
+     [](Reader& r, const Entry& e, const std::string& p, LimitsConfig& o) {
+       if (auto v = r.integer(e, p, 0, std::int64_t{1} << 40)) o.frames_per_clip = *v;
+     },
+     [](YAML::Emitter& out, const LimitsConfig& o, const EmitOptions&) { out << std::to_string(o.frames_per_clip); }},
+    {"seconds_per_clip",
+     [](Reader& r, const Entry& e, const std::string& p, LimitsConfig& o) {
+       if (auto v = r.number(e, p, 0.0, 1e9)) o.seconds_per_clip = *v;
+     },
+     [](YAML::Emitter& out, const LimitsConfig& o, const EmitOptions&) { out << num(o.seconds_per_clip); }},
+};
+static_assert(complete(kLimitsFields));
+
 // ---------------------------------------------------------------------------------------
 // The top level
 
 std::span<const Field<core::MetricThresholds>> metrics_fields() { return kMetricsFields; }
 std::span<const Field<OutputsConfig>> outputs_fields() { return kOutputsFields; }
 std::span<const Field<RunOptions>> run_fields() { return kRunFields; }
+std::span<const Field<LimitsConfig>> limits_fields() { return kLimitsFields; }
 bool with_paths_only(const RunConfig&, const EmitOptions& o) { return o.with_paths; }
 
 // A top-level key whose value is a section read and written by its own table.
@@ -477,6 +492,7 @@ const Field<RunConfig> kTopFields[] = {
     section<core::MetricThresholds, &RunConfig::metrics, metrics_fields>("metrics"),
     section<OutputsConfig, &RunConfig::outputs, outputs_fields>("outputs"),
     section<RunOptions, &RunConfig::run, run_fields>("run", with_paths_only),
+    section<LimitsConfig, &RunConfig::limits, limits_fields>("limits", with_paths_only),
 };
 
 void read_document(Reader& r, const YAML::Node& root, RunConfig& cfg) {

@@ -169,6 +169,11 @@ void export_item(const ArtefactInput& in, const std::string& dir, ItemResult* ou
 
 void convert_item(const RunContext& ctx, const ParsedClip& clip, const ResolvedTarget& target, const Variant& variant,
                   ItemBuffers& buffers, ItemResult* out) {
+  if (auto e = over_time_limit(ctx, clip.outcome)) {
+    out->error = std::move(e);
+    out->stage = "limits";
+    return;
+  }
   if (!retarget_item(ctx, clip, target, variant, buffers, out)) return;
   const ArtefactInput in{ctx, clip, target, variant, out->row, buffers};
   export_item(in, clip.outcome.task.id + "/" + target.name + "/" + variant.label + "/", out);
@@ -265,7 +270,11 @@ void convert(const RunContext& ctx, ItemBufferStore& buffers, const ParsedClip& 
   io::ClipEntry entry = clip_entry(ctx, clip);
   std::vector<std::string> clip_written;
   if (std::none_of(items.begin(), items.end(), [](const ItemResult& it) { return it.error.has_value(); })) {
-    write_clip_files(ctx, clip, items, &entry, &clip_written, &job);
+    if (auto e = over_time_limit(ctx, job)) {
+      job.fail("limits", *e);
+    } else {
+      write_clip_files(ctx, clip, items, &entry, &clip_written, &job);
+    }
   }
   for (ItemResult& it : items) {
     job.times += it.times;
@@ -295,6 +304,23 @@ void convert(const RunContext& ctx, ItemBufferStore& buffers, const ParsedClip& 
 }
 
 }  // namespace
+
+std::optional<core::Error> over_frame_limit(const RunContext& ctx, const ClipOutcome& job, std::int64_t frames) {
+  const std::int64_t limit = ctx.cfg->limits.frames_per_clip;
+  if (limit <= 0 || frames <= limit) return std::nullopt;
+  return core::make_error(core::ErrorCode::LimitExceeded, job.task.path, 0, 0,
+                          "the clip has " + std::to_string(frames) + " frames, above limits.frames_per_clip = " +
+                              std::to_string(limit));
+}
+
+std::optional<core::Error> over_time_limit(const RunContext& ctx, const ClipOutcome& job) {
+  const double limit = ctx.cfg->limits.seconds_per_clip;
+  if (limit <= 0.0) return std::nullopt;
+  const double s = seconds_since(job.started);
+  if (s <= limit) return std::nullopt;
+  return core::make_error(core::ErrorCode::LimitExceeded, job.task.path, 0, 0,
+                          fmt::format("the clip has taken {:.1f} s, above limits.seconds_per_clip = {}", s, limit));
+}
 
 OutcomePtr ConvertStage::operator()(const ParsedPtr& parsed) const {
   auto outcome = std::make_shared<ClipOutcome>(parsed->outcome);

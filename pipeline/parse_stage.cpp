@@ -58,6 +58,7 @@ void parse(const RunContext* ctx, ParsedClip& p) {
   }
   job.stage = "parse";
   auto t0 = Clock::now();
+  job.started = t0;
   const ClipSettings settings = resolve_clip_settings(cfg.inputs, job.task.root_index, job.task.rel_path);
   auto loaded = load_clip(job.task.path, to_load_options(settings));
   job.times.parse_s += seconds_since(t0);
@@ -84,6 +85,8 @@ void parse(const RunContext* ctx, ParsedClip& p) {
     job.times.resample_s += seconds_since(t0);
   }
 
+  if (auto e = over_frame_limit(*ctx, job, lc.clip.motion.num_frames)) return job.fail("limits", *e);
+  if (auto e = over_time_limit(*ctx, job)) return job.fail("limits", *e);
   job.stage = "metrics";
   t0 = Clock::now();
   p.ground_height_m = cfg.retarget.ground_height_m.value_or(lc.floor.height_m);

@@ -72,6 +72,7 @@ struct ClipOutcome {
   std::vector<core::RetargetStats> rows;    // one per target x method
   std::int64_t frames = 0;                  // source frames converted
   StageTimes times;
+  Clock::time_point started{};              // when its parse began (limits.seconds_per_clip)
 
   // Marks the clip failed at stage with e (its file: the clip's, when e names none).
   void fail(std::string at, core::Error e);
@@ -96,6 +97,11 @@ struct ParsedClip {
   core::LimbVectorSource limb_source;
 };
 using ParsedPtr = std::shared_ptr<ParsedClip>;
+
+// The run's `limits:` (LimitsConfig) on a clip: LimitExceeded naming the clip's file and
+// the limit, or nothing while the clip is within them.
+std::optional<core::Error> over_frame_limit(const RunContext& ctx, const ClipOutcome& job, std::int64_t frames);
+std::optional<core::Error> over_time_limit(const RunContext& ctx, const ClipOutcome& job);
 
 struct ParseStage {
   const RunContext* ctx;

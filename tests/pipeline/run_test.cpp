@@ -153,6 +153,62 @@ TEST(Run, ConvertsTheGoodClipsOfADamagedCorpusAndListsTheBadOnesWithTheirErrors)
   fs::remove_all(corpus.parent_path());
 }
 
+// `limits:` turns a clip over them into a reported failure at stage "limits" that names
+// the file and the limit, leaves none of its files, and keeps the other clips' work.
+TEST(Run, LimitsTurnAClipOverThemIntoAReportedFailure) {
+  REQUIRE_FOOTFALL_EXE();
+  const fs::path corpus = make_corpus("run-limits", false);
+  const fs::path out = corpus.parent_path() / "out";
+  ASSERT_EQ(run_footfall("'" + write_config(corpus).string() + "'"), 0);
+  std::map<std::string, std::int64_t> frames;
+  const json first = json::parse(read_text(out / "manifest.json"));
+  for (const json& c : first["clips"]) frames[c["id"].get<std::string>()] = c["frames"].get<std::int64_t>();
+  ASSERT_EQ(frames.size(), 2u);
+  ASSERT_NE(frames["good/07_12"], frames["good/02_03"]);
+  const std::string longer = frames["good/07_12"] > frames["good/02_03"] ? "good/07_12" : "good/02_03";
+  const std::string shorter = longer == "good/07_12" ? "good/02_03" : "good/07_12";
+  const std::int64_t limit = frames[shorter];
+
+  fs::remove_all(out);
+  std::string output;
+  EXPECT_EQ(run_footfall("'" + write_config(corpus, "limits: {frames_per_clip: " + std::to_string(limit) + "}\n").string() + "'",
+                         &output),
+            1)
+      << output;
+  std::map<std::string, json> by_id;
+  const json limited = json::parse(read_text(out / "manifest.json"));
+  for (const json& c : limited["clips"]) by_id[c["id"].get<std::string>()] = c;
+  ASSERT_EQ(by_id.size(), 2u);
+  EXPECT_EQ(by_id[shorter]["status"], "converted");
+  const json& failed = by_id[longer];
+  EXPECT_EQ(failed["status"], "failed") << failed.dump(1);
+  EXPECT_EQ(failed["stage"], "limits") << failed.dump(1);
+  EXPECT_EQ(failed["error"]["code"], "limit_exceeded") << failed.dump(1);
+  const std::string message = failed["error"]["formatted"];
+  EXPECT_NE(message.find("above limits.frames_per_clip = " + std::to_string(limit)), std::string::npos) << message;
+  EXPECT_NE(message.find(fs::path(longer).filename().string()), std::string::npos) << message;
+  EXPECT_FALSE(fs::exists(out / longer)) << "a clip over the limit left files";
+
+  // A time limit no clip can meet fails every clip the same way, with nothing written.
+  fs::remove_all(out);
+  EXPECT_EQ(run_footfall("'" + write_config(corpus, "limits: {seconds_per_clip: 1e-9}\n").string() + "'", &output), 1)
+      << output;
+  const json timed = json::parse(read_text(out / "manifest.json"));
+  ASSERT_EQ(timed["clips"].size(), 2u);
+  for (const json& c : timed["clips"]) {
+    EXPECT_EQ(c["stage"], "limits") << c.dump(1);
+    EXPECT_NE(c["error"]["formatted"].get<std::string>().find("above limits.seconds_per_clip"), std::string::npos);
+    EXPECT_FALSE(fs::exists(out / c["id"].get<std::string>()));
+  }
+  // A negative limit is a config error, before any work.
+  fs::remove_all(out);
+  EXPECT_EQ(run_footfall("'" + write_config(corpus, "limits: {frames_per_clip: -1}\n").string() + "'", &output), 2)
+      << output;
+  EXPECT_NE(output.find("limits.frames_per_clip"), std::string::npos) << output;
+  EXPECT_FALSE(fs::exists(out / "manifest.json"));
+  fs::remove_all(corpus.parent_path());
+}
+
 // Target bodies read from skeleton files of either format, for clips of either format: the
 // bundled CMU ASF and the 3ds Max-named BVH, joints mapped by leg chains and arm names.
 TEST(Run, TargetSkeletonFilesOfEitherFormatRetargetEveryClip) {
