@@ -31,6 +31,13 @@ footfall_require(CLI11 libcli11-dev CONFIG)
 footfall_require(fmt libfmt-dev CONFIG)
 footfall_require(FastFloat libfast-float-dev CONFIG)
 footfall_require(OpenSSL libssl-dev)
+# libzip through pkg-config: Debian's libzip CMake config also requires the zipcmp,
+# zipmerge and ziptool programs, which libzip-dev does not install.
+footfall_require(PkgConfig pkg-config)
+pkg_check_modules(LIBZIP QUIET IMPORTED_TARGET libzip)
+if(NOT LIBZIP_FOUND)
+  message(FATAL_ERROR "Footfall needs libzip: install the Debian package 'libzip-dev' (or run tools/install-deps.sh)")
+endif()
 if(FOOTFALL_BUILD_TESTS)
   footfall_require(GTest libgtest-dev CONFIG)
 endif()

@@ -4,5 +4,5 @@ add_library(footfall_io STATIC ${FOOTFALL_IO_SOURCES})
 add_library(footfall::io ALIAS footfall_io)
 target_link_libraries(footfall_io PUBLIC footfall_core
                                   PRIVATE OpenEXR::OpenEXR Imath::Imath FastFloat::fast_float
-                                          nlohmann_json::nlohmann_json OpenSSL::Crypto fmt::fmt)
+                                          nlohmann_json::nlohmann_json OpenSSL::Crypto fmt::fmt PkgConfig::LIBZIP)
 footfall_target_settings(footfall_io)

@@ -5,7 +5,7 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config
   libeigen3-dev libtbb-dev libopenexr-dev
-  libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfmt-dev libfast-float-dev libssl-dev
+  libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfmt-dev libfast-float-dev libssl-dev libzip-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev
   assimp-utils libassimp-dev openexr openimageio-tools python3-openimageio python3-numpy
