@@ -1,5 +1,7 @@
 #include "pipeline/artefacts.h"
 
+#include <algorithm>
+
 #include "io/exr/exr_multipart.h"
 
 namespace footfall::pipeline {
@@ -26,6 +28,38 @@ core::Result<std::string> ArtefactWriter::combine(const RunContext&, const Parse
                                                   StageTimes*) const {
   return core::make_error(core::ErrorCode::Internal, clip.outcome.task.path, 0, 0,
                           "artefact '" + std::string(name()) + "' has no per-clip file");
+}
+
+core::Result<std::vector<PreparedFile>> ArtefactWriter::prepare_files(const ArtefactInput& in,
+                                                                       StageTimes* times) const {
+  auto file = prepare(in, times);
+  if (!file.ok()) return file.error();
+  std::vector<PreparedFile> out;
+  out.push_back(std::move(*file));
+  return out;
+}
+
+void ArtefactWriter::prepare_run(RunContext&, std::vector<ConfigError>*) const {}
+
+core::Status ArtefactWriter::finish_corpus(const RunContext&, std::span<const OutcomePtr>, StageTimes*) const {
+  return core::Ok{};
+}
+
+bool artefact_wanted(const RunConfig& cfg, const ArtefactWriter& writer) {
+  const auto& names = cfg.outputs.artefacts;
+  return std::find(names.begin(), names.end(), writer.name()) != names.end();
+}
+
+void prepare_artefacts(RunContext& ctx, std::vector<ConfigError>* errors) {
+  for (const ArtefactWriter* w : kWriters)
+    if (artefact_wanted(*ctx.cfg, *w)) w->prepare_run(ctx, errors);
+}
+
+std::vector<core::Status> finish_artefacts(const RunContext& ctx, std::span<const OutcomePtr> corpus, StageTimes* times) {
+  std::vector<core::Status> out;
+  for (const ArtefactWriter* w : kWriters)
+    if (artefact_wanted(*ctx.cfg, *w)) out.push_back(w->finish_corpus(ctx, corpus, times));
+  return out;
 }
 
 core::Result<std::string> join_exr_items(const ParsedClip& clip, std::span<const ItemFile> items, const char* what,
@@ -61,7 +95,12 @@ const ArtefactWriter* find_artefact_writer(std::string_view name) {
   return nullptr;
 }
 
-std::vector<std::string> default_artefacts() { return artefact_names(); }
+std::vector<std::string> default_artefacts() {
+  std::vector<std::string> out;
+  for (const ArtefactWriter* w : kWriters)
+    if (w->on_by_default()) out.emplace_back(w->name());
+  return out;
+}
 
 std::vector<std::string> artefact_names() {
   std::vector<std::string> out;

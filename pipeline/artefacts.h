@@ -41,6 +41,9 @@ struct ArtefactInput {
 struct PreparedFile {
   std::string file_name;  // e.g. "motion.exr"
   std::string bytes;
+  // A file outside the item's folder: its path relative to OUT ('/' separated), e.g.
+  // "humanml3d/joints/<id>.npy". Empty: OUT/<id>/<target>/<method>/<file_name>.
+  std::string out_path = {};
 };
 
 // One item's prepared file, on its way into the clip's file (per-clip layout).
@@ -55,10 +58,15 @@ class ArtefactWriter {
   virtual ~ArtefactWriter() = default;
   // The config's spelling (outputs.artefacts), e.g. "tensor".
   virtual std::string_view name() const = 0;
+  // Whether the default outputs.artefacts lists it (opt-in artefacts say false).
+  virtual bool on_by_default() const { return true; }
   // Prepares the artefact; adds the time spent to its field of *times. Errors name the
   // clip's file and say which target and method. In the per-clip layout combine() joins
   // the bytes of an artefact with a clip_file().
   virtual core::Result<PreparedFile> prepare(const ArtefactInput& in, StageTimes* times) const = 0;
+  // An artefact of several files per item prepares them all here (default: prepare()'s
+  // one). Only artefacts without a clip_file() may give more than one.
+  virtual core::Result<std::vector<PreparedFile>> prepare_files(const ArtefactInput& in, StageTimes* times) const;
   // The per-clip layout's file (OUT/<id>/<clip_file>), or "" for an artefact that stays a
   // file per target x method in every layout.
   virtual std::string_view clip_file() const { return {}; }
@@ -67,7 +75,25 @@ class ArtefactWriter {
   // file (clip.outcome.task.path).
   virtual core::Result<std::string> combine(const RunContext& ctx, const ParsedClip& clip,
                                             std::span<const ItemFile> items, StageTimes* times) const;
+
+  // Before the graph: what the artefact needs resolved once per run (files its settings
+  // name) goes into ctx; problems are config errors. Default: nothing.
+  virtual void prepare_run(RunContext& ctx, std::vector<ConfigError>* errors) const;
+  // After every clip, before manifest.json: the artefact's corpus-level files. corpus holds
+  // every clip the corpus files describe (this run's and those an --only run carries over),
+  // in no promised order (sort for output); the per-item files of its converted and
+  // up-to-date clips are on disk, so an incremental run can read them back. Runs once, on
+  // one thread; an error is reported as a failure of the run (exit 1). Default: nothing.
+  virtual core::Status finish_corpus(const RunContext& ctx, std::span<const OutcomePtr> corpus,
+                                     StageTimes* times) const;
 };
+
+// Every configured artefact's prepare_run, in registration order.
+void prepare_artefacts(RunContext& ctx, std::vector<ConfigError>* errors);
+// Every configured artefact's finish_corpus, in registration order: one status each.
+std::vector<core::Status> finish_artefacts(const RunContext& ctx, std::span<const OutcomePtr> corpus, StageTimes* times);
+// Whether outputs.artefacts lists the writer.
+bool artefact_wanted(const RunConfig& cfg, const ArtefactWriter& writer);
 
 // combine() of an EXR artefact: the items' files as one multi-part file, each item's parts
 // renamed "<item name>/<part>" and their compressed chunks copied as they are (no
@@ -80,7 +106,7 @@ core::Result<std::string> join_exr_items(const ParsedClip& clip, std::span<const
 std::span<const ArtefactWriter* const> artefact_writers();
 // The writer named name, or nullptr.
 const ArtefactWriter* find_artefact_writer(std::string_view name);
-// Every registered name, in order: the default of outputs.artefacts.
+// Every registered name, in order (default_artefacts() in config.h: those on by default).
 std::vector<std::string> artefact_names();
 
 }  // namespace footfall::pipeline

@@ -149,8 +149,8 @@ struct RetargetConfig {
 // ---------------------------------------------------------------------------------------
 // Outputs and run control
 
-// Every registered artefact writer's name (pipeline/artefacts.h), in registration order:
-// the default of outputs.artefacts.
+// The registered artefact writers (pipeline/artefacts.h) that are on by default, in
+// registration order: the default of outputs.artefacts.
 std::vector<std::string> default_artefacts();
 
 // Where a clip's artefacts go (docs/formats.md, "Output layouts"):

@@ -35,10 +35,7 @@ bool in_clip_file(const RunContext& ctx, const ArtefactWriter& w) {
   return ctx.cfg->outputs.layout == OutputLayout::PerClip && !w.clip_file().empty();
 }
 
-bool wanted(const RunContext& ctx, const ArtefactWriter& w) {
-  const auto& names = ctx.cfg->outputs.artefacts;
-  return std::find(names.begin(), names.end(), w.name()) != names.end();
-}
+bool wanted(const RunContext& ctx, const ArtefactWriter& w) { return artefact_wanted(*ctx.cfg, w); }
 
 // The target's skeleton for this clip: its proportions, or those a target file has
 // against this source.
@@ -142,19 +139,21 @@ void export_item(const ArtefactInput& in, const std::string& dir, ItemResult* ou
   const auto& writers = artefact_writers();
   for (size_t w = 0; w < writers.size(); ++w) {
     if (!wanted(in.ctx, *writers[w])) continue;
-    auto file = writers[w]->prepare(in, &out->times);
-    if (!file.ok()) {
-      out->error = file.error();
+    auto files = writers[w]->prepare_files(in, &out->times);
+    if (!files.ok()) {
+      out->error = files.error();
       return;
     }
-    if (in_clip_file(in.ctx, *writers[w])) {
-      out->held.emplace_back(w, std::move(file->bytes));
-    } else {
-      ready.push_back(std::move(*file));
+    for (PreparedFile& file : *files) {
+      if (in_clip_file(in.ctx, *writers[w])) {
+        out->held.emplace_back(w, std::move(file.bytes));
+      } else {
+        ready.push_back(std::move(file));
+      }
     }
   }
   for (PreparedFile& file : ready) {
-    const std::string rel = dir + file.file_name;
+    const std::string rel = file.out_path.empty() ? dir + file.file_name : file.out_path;
     auto f = write_output(in.ctx, rel, file.bytes, &out->times.write_s);
     std::string().swap(file.bytes);
     if (!f.ok()) {

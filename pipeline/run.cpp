@@ -18,6 +18,7 @@
 
 #include "io/file_bytes.h"
 #include "io/report/corpus_files.h"
+#include "pipeline/artefacts.h"
 #include "pipeline/output_tree.h"
 #include "pipeline/scan.h"
 #include "pipeline/stages.h"
@@ -79,6 +80,7 @@ std::optional<PreparedRun> prepare_run(const RunRequest& req, RunOutcome& outcom
   outcome.config_errors = check_paths(cfg);
   ctx.cfg = &cfg;
   check_targets_and_only(req, ctx, outcome.config_errors);
+  prepare_artefacts(ctx, &outcome.config_errors);
   if (!outcome.config_errors.empty()) return std::nullopt;
   ctx.thresholds = cfg.metrics;
   ctx.out_dir = fs::path(cfg.outputs.dir);
@@ -366,7 +368,8 @@ RunOutcome run(const RunRequest& req) {
   std::optional<Corpus> corpus = corpus_of(req, *prepared, results, std::move(clips), s);
   std::vector<core::Status> written;
   if (corpus) {
-    written = write_corpus_files(req, *prepared, std::move(*corpus), s);
+    written = finish_artefacts(prepared->ctx, corpus->outcomes, &s.times);  // corpus-level artefact files
+    for (core::Status& st : write_corpus_files(req, *prepared, std::move(*corpus), s)) written.push_back(std::move(st));
   } else {
     s.corpus_files_written = false;  // --only without a previous run to merge into
   }
