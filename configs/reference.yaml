@@ -182,7 +182,9 @@ outputs:
   # Output folder (created if absent).
   dir: out
   # What to write per clip and target: tensor (EXR training tensor), trajectory (EXR
-  # trajectory image), bvh (the retargeted clip), stats (per-clip statistics).
+  # trajectory image), bvh (the retargeted clip), stats (per-clip statistics); opt-in, not
+  # in the default: npz (NumPy archive per target x method, OUT/<id>/<target>/<method>/
+  # motion.npz; docs/python.md).
   artefacts: [tensor, trajectory, bvh, stats]
   # Where a clip's artefacts go: per-clip (OUT/<id>/motion.exr, trajectory.exr and
   # stats.json hold every target x method; the BVH stays one file per target x method,

@@ -11,6 +11,7 @@ const ArtefactWriter& tensor_artefact();
 const ArtefactWriter& trajectory_artefact();
 const ArtefactWriter& bvh_artefact();
 const ArtefactWriter& stats_artefact();
+const ArtefactWriter& npz_artefact();
 
 namespace {
 
@@ -20,6 +21,7 @@ const ArtefactWriter* const kWriters[] = {
     &trajectory_artefact(),
     &bvh_artefact(),
     &stats_artefact(),
+    &npz_artefact(),
 };
 
 }  // namespace

@@ -167,7 +167,8 @@ inline constexpr core::EnumName<OutputLayout> kOutputLayoutNames[] = {{OutputLay
 
 struct OutputsConfig {
   std::string dir = "out";  // absolute after loading (relative to the config file's folder)
-  // Artefact writers to run, by name (pipeline/artefacts.h: tensor, trajectory, bvh, stats).
+  // Artefact writers to run, by name (pipeline/artefacts.h: tensor, trajectory, bvh, stats;
+  // opt-in: npz).
   std::vector<std::string> artefacts = default_artefacts();
   OutputLayout layout = OutputLayout::PerClip;                       // kOutputLayoutNames
   io::ExrPixelType exr_pixel_type = io::ExrPixelType::Float;         // io::kExrPixelTypeNames

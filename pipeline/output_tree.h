@@ -18,8 +18,8 @@ namespace footfall::pipeline {
 // (OUT/<id>/clip.json, OUT/<id>/<target>/<method>/<artefact>).
 inline constexpr std::array<std::string_view, 4> kCorpusFileNames{"manifest.json", "summary.csv", "report.md",
                                                                   "run-log.json"};
-inline constexpr std::array<std::string_view, 5> kClipFileNames{"clip.json", "motion.exr", "trajectory.exr",
-                                                                "retargeted.bvh", "stats.json"};
+inline constexpr std::array<std::string_view, 6> kClipFileNames{"clip.json", "motion.exr", "trajectory.exr",
+                                                                "retargeted.bvh", "stats.json", "motion.npz"};
 
 // Removes the temporary files interrupted runs left under out_dir: regular files named the
 // way io::temp_path_beside names them ("motion.exr.tmp-123") whose final name is one of the

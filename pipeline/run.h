@@ -79,6 +79,7 @@ struct StageTimes {
   double assemble_s = 0.0;   // per-clip layout: joining the items' EXR parts into the clip's files
   double bvh_s = 0.0;        // retargeted BVH text
   double stats_s = 0.0;      // stats JSON text
+  double npz_s = 0.0;        // npz arrays and archive (in memory)
   double trajectory_s = 0.0; // trajectory image: render, EXR encode and write
   double write_s = 0.0;      // writing files and hashing them
   double hash_check_s = 0.0; // incremental: checking previous outputs
