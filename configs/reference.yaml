@@ -184,7 +184,7 @@ outputs:
   # What to write per clip and target: tensor (EXR training tensor), trajectory (EXR
   # trajectory image), bvh (the retargeted clip), stats (per-clip statistics); opt-in, not
   # in the default: npz (NumPy archive per target x method, OUT/<id>/<target>/<method>/
-  # motion.npz; docs/python.md).
+  # motion.npz; docs/python.md) and humanml3d (OUT/humanml3d/, below).
   artefacts: [tensor, trajectory, bvh, stats]
   # Where a clip's artefacts go: per-clip (OUT/<id>/motion.exr, trajectory.exr and
   # stats.json hold every target x method; the BVH stays one file per target x method,
@@ -199,6 +199,27 @@ outputs:
     # Motion tensor layout: time-rows (a scanline per joint, frames along x: ZIP
     # compresses along time) or frame-rows (a scanline per frame, the format-1 layout).
     tensor_layout: time-rows
+  # The humanml3d artefact (docs/python.md, "The humanml3d artefact"): OUT/humanml3d/ laid
+  # out as HumanML3D's. Written into the canonical config only when the artefact is listed
+  # or a value here differs from its default.
+  humanml3d:
+    # Which joints are the 22 SMPL joints: auto (per clip, the first preset whose joints the
+    # skeleton has), a preset (cmu-bvh, cmu-bvh-max, cmu-asf, bandai), or a mapping of all
+    # 22 SMPL names (pelvis, left_hip, ..., right_wrist) to a joint name or to a list of two
+    # joint names (their midpoint), e.g. {pelvis: Hips, spine2: [Spine, Chest], ...}.
+    joint_map: auto
+    # own (each target keeps its proportions: HumanML3D's uniform_skeleton step skipped) or
+    # uniform (every clip put on `skeleton`, as HumanML3D puts every clip on its 000021's).
+    proportions: own
+    # With proportions uniform: a .bvh or .asf skeleton (its bone lengths, through the joint
+    # map) or a .npy of joints (frames x 22 x 3; frame 0, as HumanML3D takes 000021's).
+    skeleton: none
+    # train/val/test by source clip, every body of a clip in one split: a clip goes to test
+    # with probability test_fraction, to val with val_fraction (a hash of the seed and its
+    # id: adding clips moves none of the others).
+    split_seed: 0
+    val_fraction: 0.05
+    test_fraction: 0.15
 
 run:
   # Worker threads; 0 = every hardware thread (`--threads N` overrides).

@@ -12,6 +12,7 @@ const ArtefactWriter& trajectory_artefact();
 const ArtefactWriter& bvh_artefact();
 const ArtefactWriter& stats_artefact();
 const ArtefactWriter& npz_artefact();
+const ArtefactWriter& humanml3d_artefact();
 
 namespace {
 
@@ -22,6 +23,7 @@ const ArtefactWriter* const kWriters[] = {
     &bvh_artefact(),
     &stats_artefact(),
     &npz_artefact(),
+    &humanml3d_artefact(),
 };
 
 }  // namespace

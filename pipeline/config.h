@@ -29,6 +29,7 @@
 #include "core/clip.h"
 #include "core/contacts.h"
 #include "core/error.h"
+#include "core/humanml3d_joint_map.h"
 #include "core/leg_chain.h"
 #include "core/proportions.h"
 #include "core/raw_clip.h"
@@ -165,15 +166,46 @@ enum class OutputLayout { PerClip, PerItem };
 inline constexpr core::EnumName<OutputLayout> kOutputLayoutNames[] = {{OutputLayout::PerClip, "per-clip"},
                                                                       {OutputLayout::PerItem, "per-item"}};
 
+// The humanml3d artefact's settings (outputs.humanml3d; docs/python.md, "The humanml3d
+// artefact").
+// Proportions of the feature rows: each target's own (HumanML3D's uniform_skeleton step
+// skipped), or every clip put on one skeleton as HumanML3D does.
+enum class HumanMl3dProportions { Own, Uniform };
+// Spellings (outputs.humanml3d.proportions): own | uniform.
+inline constexpr core::EnumName<HumanMl3dProportions> kHumanMl3dProportionsNames[] = {
+    {HumanMl3dProportions::Own, "own"}, {HumanMl3dProportions::Uniform, "uniform"}};
+
+struct HumanMl3dConfig {
+  // The 22 SMPL joints: "auto" (per clip, the first preset of core::kHumanMl3dJointMapPresets
+  // whose joints the skeleton has) or a preset's name. A mapping in the config (SMPL joint
+  // name -> joint name, or a list of two joints for their midpoint) sets joint_map instead.
+  std::string joint_map_preset = "auto";
+  std::optional<core::HumanMl3dJointMap> joint_map;
+  HumanMl3dProportions proportions = HumanMl3dProportions::Own;  // kHumanMl3dProportionsNames
+  // proportions uniform: the skeleton every clip is put on (absolute after loading; YAML
+  // none = unset, the default): a .bvh
+  // or .asf (its bone lengths, through the joint map), or a .npy of joints (frames x 22 x 3;
+  // frame 0, as HumanML3D takes its clip 000021's).
+  std::string skeleton;
+  // The split by source clip: a clip goes to test with probability test_fraction, to val
+  // with val_fraction, else to train, by a hash of the seed and its clip id.
+  std::uint64_t split_seed = 0;
+  double val_fraction = 0.05;
+  double test_fraction = 0.15;
+
+  bool operator==(const HumanMl3dConfig&) const = default;
+};
+
 struct OutputsConfig {
   std::string dir = "out";  // absolute after loading (relative to the config file's folder)
   // Artefact writers to run, by name (pipeline/artefacts.h: tensor, trajectory, bvh, stats;
-  // opt-in: npz).
+  // opt-in: npz, humanml3d).
   std::vector<std::string> artefacts = default_artefacts();
   OutputLayout layout = OutputLayout::PerClip;                       // kOutputLayoutNames
   io::ExrPixelType exr_pixel_type = io::ExrPixelType::Float;         // io::kExrPixelTypeNames
   io::ExrCompression exr_compression = io::ExrCompression::Zip;      // io::kExrCompressionNames
   io::TensorLayout tensor_layout = io::TensorLayout::TimeRows;       // io::kTensorLayoutNames
+  HumanMl3dConfig humanml3d;
 
   bool operator==(const OutputsConfig&) const = default;
 };

@@ -23,6 +23,12 @@ bool footfall_file_name(std::string_view name) {
   return in(kCorpusFileNames) || in(kClipFileNames);
 }
 
+// Under OUT/humanml3d/ (the humanml3d artefact's folder), where every file is Footfall's.
+bool in_artefact_folder(const fs::path& out_dir, const fs::path& file) {
+  const fs::path rel = file.lexically_relative(out_dir);
+  return !rel.empty() && rel.begin()->string() == kHumanMl3dFolder;
+}
+
 // A relative '/'-separated path that stays inside the folder it is relative to.
 bool stays_inside(std::string_view path) {
   if (path.empty() || path.front() == '/' || path.find('\\') != std::string_view::npos) return false;
@@ -83,7 +89,10 @@ int remove_temp_files(const fs::path& out_dir, const std::vector<fs::path>& skip
       }
       if (!fs::is_regular_file(st)) continue;
       const std::optional<std::string> target = io::temp_file_target(it->path().filename().string());
-      if (target && footfall_file_name(*target) && ::unlink(it->path().c_str()) == 0) ++removed;
+      if (target && (footfall_file_name(*target) || in_artefact_folder(out_dir, it->path())) &&
+          ::unlink(it->path().c_str()) == 0) {
+        ++removed;
+      }
     }
   } catch (...) {
     // Housekeeping is best effort: a leftover temporary file is harmless.

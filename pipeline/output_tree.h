@@ -14,16 +14,18 @@
 
 namespace footfall::pipeline {
 
-// The names of the files `footfall run` writes: at the top of OUT, and in clip folders
-// (OUT/<id>/clip.json, OUT/<id>/<target>/<method>/<artefact>).
-inline constexpr std::array<std::string_view, 4> kCorpusFileNames{"manifest.json", "summary.csv", "report.md",
-                                                                  "run-log.json"};
+// The names of the files `footfall run` writes: at the top of OUT (with the humanml3d
+// artefact's folder), and in clip folders (OUT/<id>/clip.json,
+// OUT/<id>/<target>/<method>/<artefact>).
+inline constexpr std::string_view kHumanMl3dFolder = "humanml3d";  // OUT/humanml3d/
+inline constexpr std::array<std::string_view, 5> kCorpusFileNames{"manifest.json", "summary.csv", "report.md",
+                                                                  "run-log.json", kHumanMl3dFolder};
 inline constexpr std::array<std::string_view, 6> kClipFileNames{"clip.json", "motion.exr", "trajectory.exr",
                                                                 "retargeted.bvh", "stats.json", "motion.npz"};
 
 // Removes the temporary files interrupted runs left under out_dir: regular files named the
 // way io::temp_path_beside names them ("motion.exr.tmp-123") whose final name is one of the
-// names above. Symbolic links are not followed and the folders in skip (input roots that lie
+// names above, or that lie under OUT/humanml3d/. Symbolic links are not followed and the folders in skip (input roots that lie
 // inside OUT) are not entered. Returns how many files were removed. Never throws.
 int remove_temp_files(const std::filesystem::path& out_dir, const std::vector<std::filesystem::path>& skip);
 

@@ -344,7 +344,7 @@ core::Status write_run_log(const RunContext& ctx, const RunSummary& s, int threa
                                  {"tensor_encode", s.times.encode_s}, {"trajectory", s.times.trajectory_s},
                                  {"assemble", s.times.assemble_s},
                                  {"bvh", s.times.bvh_s},          {"stats", s.times.stats_s},
-                                 {"npz", s.times.npz_s},
+                                 {"npz", s.times.npz_s},  {"humanml3d", s.times.humanml3d_s},
                                  {"write", s.times.write_s},
                                  {"incremental_check", s.times.hash_check_s}};
   return io::write_file_atomic((ctx.out_dir / "run-log.json").string(), log.dump(1) + "\n");
@@ -399,6 +399,7 @@ StageTimes& operator+=(StageTimes& t, const StageTimes& j) {
   t.bvh_s += j.bvh_s;
   t.stats_s += j.stats_s;
   t.npz_s += j.npz_s;
+  t.humanml3d_s += j.humanml3d_s;
   t.write_s += j.write_s;
   t.hash_check_s += j.hash_check_s;
   return t;

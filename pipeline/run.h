@@ -80,6 +80,7 @@ struct StageTimes {
   double bvh_s = 0.0;        // retargeted BVH text
   double stats_s = 0.0;      // stats JSON text
   double npz_s = 0.0;        // npz arrays and archive (in memory)
+  double humanml3d_s = 0.0;  // humanml3d: 20 fps joints and features per item, the corpus files
   double trajectory_s = 0.0; // trajectory image: render, EXR encode and write
   double write_s = 0.0;      // writing files and hashing them
   double hash_check_s = 0.0; // incremental: checking previous outputs

@@ -24,6 +24,7 @@
 #include "core/clip_stats.h"
 #include "core/contacts.h"
 #include "core/error.h"
+#include "core/humanml3d.h"
 #include "core/metrics.h"
 #include "core/retarget.h"
 #include "core/retarget_invariants.h"
@@ -48,6 +49,9 @@ struct RunContext {
   std::filesystem::path out_dir;
   std::string fingerprint;
   std::string version;
+  // The humanml3d artefact with proportions: uniform: the skeleton every clip is put on
+  // (its prepare_run reads outputs.humanml3d.skeleton).
+  std::optional<core::HumanMl3dOffsets> humanml3d_uniform;
 };
 
 // Writes bytes to OUT/rel (folders created) through io's safe write; adds the time to

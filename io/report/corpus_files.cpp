@@ -126,13 +126,6 @@ bool parse_method_label(const std::string& label, core::RetargetStats* r) {
 
 std::string g(double v) { return fmt::format("{:.6g}", v); }
 
-std::string csv_field(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string o = "\"";
-  for (char c : s) o += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return o + "\"";
-}
-
 std::string shell_quote(const std::string& s) {
   if (!s.empty() && s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-./=+:,") ==
                         std::string::npos) {
@@ -305,6 +298,13 @@ std::optional<std::vector<core::RetargetStats>> parse_summary_csv(std::string_vi
     out.push_back(std::move(r));
   }
   return out;
+}
+
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string o = "\"";
+  for (char c : s) o += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return o + "\"";
 }
 
 }  // namespace footfall::io

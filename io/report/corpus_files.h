@@ -105,6 +105,10 @@ std::string format_manifest_json(const CorpusManifest& manifest);
 // parse_clip_entry_json; an error code that core does not name is refused.
 core::Result<CorpusManifest> parse_manifest_json(std::string_view text, const std::string& path);
 
+// A CSV field (RFC 4180): as it is, or double-quoted with '"' doubled when it holds a
+// comma, a quote or a newline.
+std::string csv_field(const std::string& s);
+
 // OUT/summary.csv: a header, then one line per record sorted by clip, target name and
 // method label (core::method_label); numbers to 6 significant digits.
 std::string format_summary_csv(const std::vector<core::RetargetStats>& rows);

@@ -878,3 +878,60 @@ TEST(GlobMatch, IgnoresAsciiCaseForGlobsAndFileOverridesAlike) {
 
 }  // namespace
 }  // namespace footfall::pipeline
+
+namespace footfall::pipeline {
+namespace {
+
+TEST(HumanMl3dConfig, ACustomJointMapWithAMidpointReadsAndWritesBack) {
+  std::string map = "{";
+  for (std::size_t i = 0; i < core::kHumanMl3dJoints; ++i) {
+    map += (i ? ", " : "") + std::string(core::kHumanMl3dJointNames[i]) + ": " +
+           (i == 6 ? std::string("[Spine, Chest]") : "J" + std::to_string(i));
+  }
+  map += "}";
+  RunConfig cfg;
+  const auto errors = validate(std::string(kHead) + "outputs:\n  artefacts: [humanml3d]\n  humanml3d:\n    joint_map: " +
+                                   map + "\n    split_seed: 9\n    test_fraction: 0.5\n",
+                               &cfg);
+  ASSERT_TRUE(errors.empty()) << dump(errors);
+  ASSERT_TRUE(cfg.outputs.humanml3d.joint_map.has_value());
+  EXPECT_EQ((*cfg.outputs.humanml3d.joint_map)[6], (core::HumanMl3dJointPoint{"Spine", "Chest"}));
+  EXPECT_EQ((*cfg.outputs.humanml3d.joint_map)[21], (core::HumanMl3dJointPoint{"J21", ""}));
+  EXPECT_EQ(cfg.outputs.humanml3d.split_seed, 9u);
+  RunConfig back;
+  ASSERT_TRUE(validate(to_yaml(cfg), &back).empty()) << to_yaml(cfg);
+  EXPECT_EQ(back.outputs, cfg.outputs);
+}
+
+TEST(HumanMl3dConfig, StaysOutOfTheCanonicalYamlAndFingerprintUntilUsed) {
+  RunConfig plain, listed;
+  ASSERT_TRUE(validate(kHead, &plain).empty());
+  ASSERT_TRUE(validate(std::string(kHead) + "outputs:\n  artefacts: [humanml3d]\n", &listed).empty());
+  EXPECT_EQ(to_yaml(plain).find("humanml3d"), std::string::npos);
+  EXPECT_NE(section_text(listed, "outputs").find("  humanml3d:\n    joint_map: auto\n"), std::string::npos)
+      << to_yaml(listed);
+  RunConfig seeded = plain;
+  seeded.outputs.humanml3d.split_seed = 3;  // a setting that shapes the split changes the fingerprint
+  EXPECT_NE(config_fingerprint(seeded), config_fingerprint(plain));
+}
+
+TEST(HumanMl3dConfig, ErrorsNameTheKey) {
+  const std::string head = std::string(kHead) + "outputs:\n  humanml3d:\n";
+  const auto unknown = validate(head + "    joint_map: cmu-bvx\n");
+  const ConfigError* e = only_error_for(unknown, "outputs.humanml3d.joint_map");
+  ASSERT_NE(e, nullptr);
+  EXPECT_NE(e->message.find("did you mean 'cmu-bvh'"), std::string::npos) << e->message;
+  EXPECT_EQ(e->line, 8);
+  EXPECT_NE(only_error_for(validate(head + "    joint_map: {pelvis: Hips}\n"), "outputs.humanml3d.joint_map"), nullptr);
+  EXPECT_NE(only_error_for(validate(head + "    proportions: uniform\n"), "outputs.humanml3d.skeleton"), nullptr);
+  EXPECT_NE(only_error_for(validate(head + "    skeleton: body.bvh\n"), "outputs.humanml3d.skeleton"), nullptr);
+  EXPECT_NE(only_error_for(validate(head + "    proportions: uniform\n    skeleton: body.txt\n"),
+                           "outputs.humanml3d.skeleton"),
+            nullptr);
+  EXPECT_NE(only_error_for(validate(head + "    val_fraction: 0.6\n    test_fraction: 0.5\n"),
+                           "outputs.humanml3d.test_fraction"),
+            nullptr);
+}
+
+}  // namespace
+}  // namespace footfall::pipeline

@@ -27,10 +27,13 @@ void write(const fs::path& p, const std::string& text) {
 TEST(OutputTree, RemovesOnlyFootfallsOwnTemporaryFiles) {
   const fs::path out = test::temp_dir("tree-tmp");
   const std::vector<std::string> footfalls{"walk/t/copy/motion.exr.tmp-123", "walk/t/copy/trajectory.exr.tmp-9",
-                                           "manifest.json.tmp-123456789", "walk/clip.json.tmp-0"};
+                                           "manifest.json.tmp-123456789", "walk/clip.json.tmp-0",
+                                           "walk/t/copy/motion.npz.tmp-3",
+                                           // The humanml3d artefact's folder holds only Footfall's files.
+                                           "humanml3d/joints/walk+t+copy.npy.tmp-77", "humanml3d/Mean.npy.tmp-1"};
   const std::vector<std::string> users{"notes.txt.tmp-5",  "walk/t/copy/motion.exr.tmp-12a", "walk/motion.exr",
                                        "mine.tmp-1",       "walk/t/copy/motion.exr.tmp-1234567890",
-                                       "inputs/stats.json.tmp-4"};
+                                       "inputs/stats.json.tmp-4", "walk/humanml3d/x.npy.tmp-2"};
   for (const std::string& f : footfalls) write(out / f, "partial");
   for (const std::string& f : users) write(out / f, "mine");
   // A link to a folder outside OUT is not followed.
