@@ -83,6 +83,12 @@ core::Result<std::string> join_exr_items(const ParsedClip& clip, std::span<const
   return std::move(*bytes);
 }
 
+core::Error item_error(const ArtefactInput& in, std::string_view what, core::Error e) {
+  e.file = in.clip.outcome.task.path;
+  e.message = "target '" + in.target.name + "', " + in.variant.label + ": " + std::string(what) + ": " + e.message;
+  return e;
+}
+
 const core::GlobalPoses& ArtefactInput::poses() const {
   if (!buffers.poses_current) {
     core::forward_kinematics(buffers.result.skeleton, buffers.result.motion, &buffers.poses);

@@ -95,6 +95,10 @@ std::vector<core::Status> finish_artefacts(const RunContext& ctx, std::span<cons
 // Whether outputs.artefacts lists the writer.
 bool artefact_wanted(const RunConfig& cfg, const ArtefactWriter& writer);
 
+// An item's artefact error as prepare() returns it: the clip's file, and the message
+// prefixed "target '<name>', <method>: <what>: ".
+core::Error item_error(const ArtefactInput& in, std::string_view what, core::Error e);
+
 // combine() of an EXR artefact: the items' files as one multi-part file, each item's parts
 // renamed "<item name>/<part>" and their compressed chunks copied as they are (no
 // re-encoding; io/exr/exr_multipart.h). what names the artefact in errors ("motion

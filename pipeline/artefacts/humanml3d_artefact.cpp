@@ -144,12 +144,7 @@ class HumanMl3dArtefact final : public ArtefactWriter {
     const auto t0 = Clock::now();
     const HumanMl3dConfig& cfg = in.ctx.cfg->outputs.humanml3d;
     const core::RetargetResult& res = in.result();
-    const auto fail = [&](const core::Error& e) {
-      core::Error out = e;
-      out.file = in.clip.outcome.task.path;
-      out.message = "target '" + in.target.name + "', " + in.variant.label + ": humanml3d: " + e.message;
-      return out;
-    };
+    const auto fail = [&](const core::Error& e) { return item_error(in, kFolder, e); };
     auto indices = joint_indices(cfg, res.skeleton);
     if (!indices.ok()) return fail(indices.error());
     auto joints = joints_20fps(res.skeleton, res.motion, *indices);

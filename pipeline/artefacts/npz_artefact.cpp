@@ -91,12 +91,7 @@ class NpzArtefact final : public ArtefactWriter {
     t0 = Clock::now();
     auto bytes = io::encode_npz(npz_arrays(in), io::NpzCompression::Deflate);
     times->npz_s += seconds_since(t0);
-    if (!bytes.ok()) {
-      core::Error e = bytes.error();
-      e.file = in.clip.outcome.task.path;
-      e.message = "target '" + in.target.name + "', " + in.variant.label + ": " + e.message;
-      return e;
-    }
+    if (!bytes.ok()) return item_error(in, "npz", bytes.error());
     return PreparedFile{"motion.npz", std::move(*bytes)};
   }
 };
