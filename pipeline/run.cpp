@@ -18,6 +18,7 @@
 
 #include "io/file_bytes.h"
 #include "io/report/corpus_files.h"
+#include "pipeline/artefacts.h"
 #include "pipeline/output_tree.h"
 #include "pipeline/scan.h"
 #include "pipeline/stages.h"
@@ -79,6 +80,7 @@ std::optional<PreparedRun> prepare_run(const RunRequest& req, RunOutcome& outcom
   outcome.config_errors = check_paths(cfg);
   ctx.cfg = &cfg;
   check_targets_and_only(req, ctx, outcome.config_errors);
+  prepare_artefacts(ctx, &outcome.config_errors);
   if (!outcome.config_errors.empty()) return std::nullopt;
   ctx.thresholds = cfg.metrics;
   ctx.out_dir = fs::path(cfg.outputs.dir);
@@ -342,6 +344,7 @@ core::Status write_run_log(const RunContext& ctx, const RunSummary& s, int threa
                                  {"tensor_encode", s.times.encode_s}, {"trajectory", s.times.trajectory_s},
                                  {"assemble", s.times.assemble_s},
                                  {"bvh", s.times.bvh_s},          {"stats", s.times.stats_s},
+                                 {"npz", s.times.npz_s},  {"humanml3d", s.times.humanml3d_s},
                                  {"write", s.times.write_s},
                                  {"incremental_check", s.times.hash_check_s}};
   return io::write_file_atomic((ctx.out_dir / "run-log.json").string(), log.dump(1) + "\n");
@@ -366,7 +369,8 @@ RunOutcome run(const RunRequest& req) {
   std::optional<Corpus> corpus = corpus_of(req, *prepared, results, std::move(clips), s);
   std::vector<core::Status> written;
   if (corpus) {
-    written = write_corpus_files(req, *prepared, std::move(*corpus), s);
+    written = finish_artefacts(prepared->ctx, corpus->outcomes, &s.times);  // corpus-level artefact files
+    for (core::Status& st : write_corpus_files(req, *prepared, std::move(*corpus), s)) written.push_back(std::move(st));
   } else {
     s.corpus_files_written = false;  // --only without a previous run to merge into
   }
@@ -394,6 +398,8 @@ StageTimes& operator+=(StageTimes& t, const StageTimes& j) {
   t.trajectory_s += j.trajectory_s;
   t.bvh_s += j.bvh_s;
   t.stats_s += j.stats_s;
+  t.npz_s += j.npz_s;
+  t.humanml3d_s += j.humanml3d_s;
   t.write_s += j.write_s;
   t.hash_check_s += j.hash_check_s;
   return t;
