@@ -18,6 +18,7 @@
 
 #include "io/file_bytes.h"
 #include "io/report/corpus_files.h"
+#include "pipeline/corpus.h"
 #include "pipeline/output_tree.h"
 #include "pipeline/scan.h"
 #include "pipeline/stages.h"
@@ -203,80 +204,23 @@ std::vector<io::ClipEntry> summarise(const RunConfig& cfg, const std::vector<Out
   return clips;
 }
 
-// What summary.csv and report.md are made of: every job's rows, the failed and not-run
-// clips with what re-runs them, the counts.
-io::CorpusReport corpus_report(const RunRequest& req, const RunContext& ctx, const std::vector<OutcomePtr>& jobs,
-                               const RunSummary& s) {
-  io::CorpusReport r;
-  r.config_path = req.config.source.path;
-  r.config_fingerprint = ctx.fingerprint;
-  r.targets = ctx.targets.size();
-  r.methods = ctx.variants.size();
-  r.counts = {s.clips, s.converted, s.skipped, s.failed, s.not_run, s.outputs};
-  for (const OutcomePtr& j : jobs) {
-    r.rows.insert(r.rows.end(), j->rows.begin(), j->rows.end());
-    if (j->status == ClipStatus::Failed || j->status == ClipStatus::NotRun) {
-      r.failures.push_back({j->task.id, j->task.rel_path, j->task.path, j->stage, j->error});
-    }
-  }
-  r.rerun_config = req.config_arg.empty() ? req.config.source.path : req.config_arg;
-  r.rerun_inputs = req.input_args;
-  r.rerun_out = ctx.out_dir.string();
-  return r;
-}
-
-// The clips of the previous manifest (and rows of its summary.csv) that this run did not
-// re-run, as finished jobs, so that the corpus files describe the whole corpus. nullopt
-// when they cannot all be restored: then the corpus files must be left as they are.
-std::optional<std::vector<OutcomePtr>> carried_jobs(const io::CorpusManifest& manifest, std::string_view summary_csv_text,
-                                                const std::vector<OutcomePtr>& rerun) {
-  auto rows = io::parse_summary_csv(summary_csv_text);
-  if (!rows) return std::nullopt;
-  std::map<std::string, std::vector<core::RetargetStats>> rows_by_clip;
-  for (core::RetargetStats& r : *rows) rows_by_clip[r.subject.clip].push_back(std::move(r));
-  std::set<std::string> rerun_ids;
-  for (const OutcomePtr& j : rerun) rerun_ids.insert(j->task.id);
-  std::vector<OutcomePtr> out;
-  for (const io::ClipEntry& e : manifest.clips) {
-    if (rerun_ids.count(e.id)) continue;
-    auto job = std::make_shared<ClipOutcome>();
-    job->task.id = e.id;
-    job->task.rel_path = e.input;
-    job->task.path = (fs::path(e.root) / e.input).lexically_normal().string();
-    const auto status = status_from(e.status);
-    if (!status) return std::nullopt;
-    job->status = *status;
-    job->stage = e.error ? e.stage : "record";
-    if (job->status == ClipStatus::Failed) {
-      if (!e.error) return std::nullopt;
-      job->error = e.error;
-    }
-    if (auto it = rows_by_clip.find(e.id); it != rows_by_clip.end()) job->rows = std::move(it->second);
-    job->entry = e;
-    out.push_back(std::move(job));
-  }
-  return out;
-}
-
-// The clips and counts the corpus files describe: this run's, and for an --only run the
-// previous manifest's others too. nullopt: the corpus files cannot be written.
+// The clips the corpus files describe: this run's, and for an --only run the previous
+// manifest's others too. nullopt: the corpus files cannot be written.
 struct Corpus {
   std::vector<OutcomePtr> outcomes;
   std::vector<io::ClipEntry> clips;
-  RunSummary counts;
 };
 std::optional<Corpus> corpus_of(const RunRequest& req, const PreparedRun& run, const std::vector<OutcomePtr>& results,
-                                std::vector<io::ClipEntry> clips, const RunSummary& s) {
-  Corpus c{results, std::move(clips), s};
+                                std::vector<io::ClipEntry> clips) {
+  Corpus c{results, std::move(clips)};
   if (req.only.empty()) return c;
   const auto csv = io::read_file_bytes((run.ctx.out_dir / "summary.csv").string());
   const auto& previous = run.previous.manifest;
-  const auto carried = previous.ok() && csv.ok() ? carried_jobs(*previous, *csv, results) : std::nullopt;
+  std::vector<std::string> rerun_ids;
+  for (const OutcomePtr& j : results) rerun_ids.push_back(j->task.id);
+  const auto carried = previous.ok() && csv.ok() ? outcomes_of_manifest(*previous, *csv, rerun_ids) : std::nullopt;
   if (!carried) return std::nullopt;
   for (const OutcomePtr& j : *carried) {
-    ++c.counts.clips;
-    count_status(c.counts, j->status);
-    c.counts.outputs += static_cast<int>(j->rows.size());
     c.clips.push_back(j->entry);
     c.outcomes.push_back(j);
   }
@@ -288,15 +232,13 @@ std::optional<Corpus> corpus_of(const RunRequest& req, const PreparedRun& run, c
 // manifest.json, summary.csv and report.md; stale outputs removed (a full run) or listed.
 std::vector<core::Status> write_corpus_files(const RunRequest& req, const PreparedRun& run, Corpus corpus, RunSummary& s) {
   const RunContext& ctx = run.ctx;
-  const RunSummary& c = corpus.counts;
-  io::CorpusManifest manifest;
-  manifest.footfall_version = ctx.version;
-  manifest.config = req.config.source.path;
-  manifest.config_fingerprint = ctx.fingerprint;
-  for (const ResolvedTarget& t : ctx.targets) manifest.targets.push_back({t.name, t.spec});
-  for (const Variant& v : ctx.variants) manifest.methods.push_back(v.label);
-  manifest.counts = {c.clips, c.converted, c.skipped, c.failed, c.not_run, c.outputs};
-  manifest.clips = std::move(corpus.clips);
+  CorpusHeader header{ctx.version, req.config.source.path, ctx.fingerprint, {}, {},
+                      req.config_arg.empty() ? req.config.source.path : req.config_arg, req.input_args,
+                      ctx.out_dir.string()};
+  for (const ResolvedTarget& t : ctx.targets) header.targets.push_back({t.name, t.spec});
+  for (const Variant& v : ctx.variants) header.methods.push_back(v.label);
+  CorpusFiles files = corpus_files(header, corpus.outcomes, std::move(corpus.clips));
+  io::CorpusManifest& manifest = files.manifest;
   std::string manifest_text = io::format_manifest_json(manifest);
   // What the previous manifest listed and this one does not: a full run removes it, before
   // writing the new manifest (killed in between, the old one still lists what is left);
@@ -312,10 +254,9 @@ std::vector<core::Status> write_corpus_files(const RunRequest& req, const Prepar
     for (const ListedFile& f : stale_files(ctx.out_dir, *before, *now)) manifest.stale.push_back({f.path, f.sha256, f.clip_id});
     if (!manifest.stale.empty()) manifest_text = io::format_manifest_json(manifest);
   }
-  const io::CorpusReport report = corpus_report(req, ctx, corpus.outcomes, c);
   return {io::write_file_atomic((ctx.out_dir / "manifest.json").string(), manifest_text),
-          io::write_file_atomic((ctx.out_dir / "summary.csv").string(), io::format_summary_csv(report.rows)),
-          io::write_file_atomic((ctx.out_dir / "report.md").string(), io::format_report_md(report))};
+          io::write_file_atomic((ctx.out_dir / "summary.csv").string(), files.summary_csv),
+          io::write_file_atomic((ctx.out_dir / "report.md").string(), files.report_md)};
 }
 
 std::string host_name() {
@@ -363,7 +304,7 @@ RunOutcome run(const RunRequest& req) {
   s.out_dir = prepared->ctx.out_dir.string();
   s.clips = static_cast<int>(prepared->tasks.size());
   std::vector<io::ClipEntry> clips = summarise(cfg, results, s);
-  std::optional<Corpus> corpus = corpus_of(req, *prepared, results, std::move(clips), s);
+  std::optional<Corpus> corpus = corpus_of(req, *prepared, results, std::move(clips));
   std::vector<core::Status> written;
   if (corpus) {
     written = write_corpus_files(req, *prepared, std::move(*corpus), s);
