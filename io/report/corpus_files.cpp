@@ -101,6 +101,15 @@ void visit_manifest(V& v, S& m) {
     f.field("sha256", x.sha256);
     f.field("clip", x.clip);
   });
+  v.optional_object("shard", m.shard, [](V& w, auto& x) {
+    w.field("index", x.index);
+    w.field("count", x.count);
+    w.field("balance", x.balance);
+    w.field("corpus_clips", x.corpus_clips);
+    w.field("corpus_sha256", x.corpus_sha256);
+    w.field("rerun_config", x.rerun_config);
+    w.field("rerun_inputs", x.rerun_inputs);
+  });
   v.field("timings", m.timings);
 }
 

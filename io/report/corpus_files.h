@@ -85,6 +85,19 @@ struct StaleFile {
   std::string clip;  // the clip id it belonged to
 };
 
+// A shard's place in a sharded run (`footfall run --shard I/N`, pipeline/shard.h): what
+// `footfall merge` checks before it joins shards.
+struct ShardInfo {
+  int index = 0;  // I, 0-based
+  int count = 1;  // N
+  std::string balance;  // pipeline::kShardBalanceNames: "id" or "frames"
+  int corpus_clips = 0;  // clips of the whole corpus, every shard's
+  std::string corpus_sha256;  // of every clip id of the corpus, sorted, each followed by '\n'
+  // How the shard was started, for the merged report's re-run commands (CorpusReport).
+  std::string rerun_config;
+  std::vector<std::string> rerun_inputs;
+};
+
 struct CorpusManifest {
   std::string footfall_version;
   std::string config;  // the config file's path
@@ -94,6 +107,7 @@ struct CorpusManifest {
   RunCounts counts;
   std::vector<ClipEntry> clips;  // in clip order; their rows are not written
   std::vector<StaleFile> stale;  // written only when there are any
+  std::optional<ShardInfo> shard;  // a shard's manifest only
   std::string timings = "run-log.json";
 };
 

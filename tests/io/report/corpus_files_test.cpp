@@ -193,6 +193,36 @@ TEST(ManifestJson, ReadsBackWhatItWroteWithFailuresAndStaleFiles) {
   EXPECT_NE(refused.error().message.find("'clips[1].error.code'"), std::string::npos) << refused.error().message;
 }
 
+TEST(ManifestJson, AShardsManifestRecordsItsPlaceAndReadsItBack) {
+  CorpusManifest m;
+  m.footfall_version = "0.4.0";
+  m.config = "run.yaml";
+  m.config_fingerprint = "56ae";
+  m.clips.push_back(entry());
+  const std::string whole = format_manifest_json(m);
+  EXPECT_FALSE(json::parse(whole).contains("shard"));  // a single run's manifest is as before
+  ASSERT_TRUE(parse_manifest_json(whole, "manifest.json").ok());
+  EXPECT_FALSE(parse_manifest_json(whole, "manifest.json")->shard.has_value());
+
+  m.shard = ShardInfo{2, 4, "frames", 9, "ee", "configs/run.yaml", {"data/a", "data/b"}};
+  const std::string text = format_manifest_json(m);
+  EXPECT_EQ(json::parse(text)["shard"],
+            json({{"index", 2}, {"count", 4}, {"balance", "frames"}, {"corpus_clips", 9}, {"corpus_sha256", "ee"},
+                  {"rerun_config", "configs/run.yaml"}, {"rerun_inputs", {"data/a", "data/b"}}}));
+  auto back = parse_manifest_json(text, "manifest.json");
+  ASSERT_TRUE(back.ok()) << core::format_error(back.error());
+  ASSERT_TRUE(back->shard.has_value());
+  EXPECT_EQ(back->shard->index, 2);
+  EXPECT_EQ(back->shard->rerun_inputs, (std::vector<std::string>{"data/a", "data/b"}));
+  EXPECT_EQ(format_manifest_json(*back), text);
+
+  json j = json::parse(text);
+  j["shard"].erase("count");
+  auto refused = parse_manifest_json(j.dump(), "manifest.json");
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.error().message.find("'shard.count'"), std::string::npos) << refused.error().message;
+}
+
 TEST(SummaryCsv, ReadsBackWhatItPrints) {
   const std::vector<core::RetargetStats> rows = {row("a", "uniform-80", kLimb, core::GroundMatch::Paper, 1),
                                                  row("a", "uniform-80", kCopy, std::nullopt, 2),
