@@ -46,6 +46,7 @@ struct PreparedRun {
   RunContext ctx;
   std::vector<ClipTask> tasks;
   PreviousRun previous;
+  std::optional<io::ShardInfo> shard;  // a --shard run's place
 };
 
 void check_targets_and_only(const RunRequest& req, RunContext& ctx, std::vector<ConfigError>& errors) {
@@ -91,6 +92,11 @@ std::optional<PreparedRun> prepare_run(const RunRequest& req, RunOutcome& outcom
     return std::nullopt;
   }
   run.tasks = std::move(scanned.tasks);
+  if (req.shard) {
+    ShardSelection selected = select_shard(cfg, run.tasks, *req.shard);
+    run.tasks = std::move(selected.tasks);
+    run.shard = std::move(selected.info);
+  }
   run.previous = read_previous_run(ctx.out_dir);
   const auto& previous = run.previous.manifest;
   if (!req.only.empty() && previous.ok() && previous->config_fingerprint != ctx.fingerprint) {
@@ -99,6 +105,14 @@ std::optional<PreparedRun> prepare_run(const RunRequest& req, RunOutcome& outcom
          ctx.out_dir.string() + "/manifest.json was written with another config (fingerprint " +
              previous->config_fingerprint + ", this run " + ctx.fingerprint +
              "): re-run the whole corpus, or give --out another folder"});
+    return std::nullopt;
+  }
+  if (!req.only.empty() && previous.ok() && previous->shard) {
+    outcome.config_errors.push_back(
+        {"--only", 0, 0,
+         ctx.out_dir.string() + "/manifest.json is shard " + std::to_string(previous->shard->index) + "/" +
+             std::to_string(previous->shard->count) +
+             "'s: re-run the clip in the folder the shards were merged into, or re-run the shard"});
     return std::nullopt;
   }
   std::error_code ec;
@@ -239,6 +253,11 @@ std::vector<core::Status> write_corpus_files(const RunRequest& req, const Prepar
   for (const Variant& v : ctx.variants) header.methods.push_back(v.label);
   CorpusFiles files = corpus_files(header, corpus.outcomes, std::move(corpus.clips));
   io::CorpusManifest& manifest = files.manifest;
+  manifest.shard = run.shard;
+  if (manifest.shard) {
+    manifest.shard->rerun_config = header.rerun_config;
+    manifest.shard->rerun_inputs = header.rerun_inputs;
+  }
   std::string manifest_text = io::format_manifest_json(manifest);
   // What the previous manifest listed and this one does not: a full run removes it, before
   // writing the new manifest (killed in between, the old one still lists what is left);

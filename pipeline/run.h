@@ -34,6 +34,10 @@
 // corpus files are rewritten for the whole corpus; without one, the corpus files are not
 // written at all. Stale outputs are never removed by an --only run.
 //
+// --shard I/N (RunRequest::shard, pipeline/shard.h) keeps shard I's clips of the scanned
+// corpus; its manifest records the shard, and `footfall merge` (pipeline/merge.h) joins the
+// shards' folders into one tree. An --only run into a shard's folder is a config error.
+//
 // Clip ids (pipeline/scan.h has the full rule): the input's path relative to its root
 // without the extension ('/' separated); with several roots, prefixed by the root folder's
 // name (with parent folders when two roots share a name); every component made safe as a
@@ -45,11 +49,13 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "core/error.h"
 #include "pipeline/config.h"
+#include "pipeline/shard.h"
 
 namespace footfall::pipeline {
 
@@ -60,6 +66,9 @@ struct RunRequest {
   bool progress = false;            // one updating progress line on stderr
   bool keep_stale = false;          // keep outputs the previous manifest listed and this run
                                     // does not (default: a full run removes them)
+  // Convert only this shard's clips of the corpus (pipeline/shard.h); the manifest records
+  // the shard. nullopt = every clip.
+  std::optional<ShardSpec> shard;
   std::string footfall_version = "0.0.0";  // written into every tensor header
   // How the run was started, for the report's re-run commands: the config path and the
   // --input folders exactly as given on the command line.

@@ -10,8 +10,10 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "core/schema.h"
 #include "pipeline/config.h"
 #include "pipeline/run.h"
+#include "pipeline/shard.h"
 #include "tools/footfall/command.h"
 
 namespace footfall::cli {
@@ -27,9 +29,42 @@ struct RunArgs {
   bool incremental = false;
   bool keep_stale = false;
   bool print_config = false;
+  std::string shard;    // I/N
+  std::string balance;  // how clips are assigned to shards
 };
 
+// The --shard and --balance options, checked before anything else; false: a usage error,
+// printed.
+bool read_shard_options(const RunArgs& args, std::optional<pipeline::ShardSpec>* shard) {
+  const auto refuse = [](const std::string& message) {
+    std::cerr << "footfall run: " << message << "\n";
+    return false;
+  };
+  if (args.shard.empty()) {
+    return args.balance.empty() || refuse("--balance needs --shard");
+  }
+  pipeline::ShardSpec spec;
+  if (auto problem = pipeline::parse_shard(args.shard, &spec)) return refuse(*problem);
+  if (!args.balance.empty()) {
+    const auto balance = core::parse_enum<pipeline::ShardBalance>(pipeline::kShardBalanceNames, args.balance);
+    if (!balance) {
+      return refuse("--balance must be one of " +
+                    core::enum_names_text<pipeline::ShardBalance>(pipeline::kShardBalanceNames) + "; got '" +
+                    args.balance + "'");
+    }
+    spec.balance = *balance;
+  }
+  if (!args.only.empty()) {
+    return refuse("--only and --shard do not go together: re-run single clips in the folder the shards were merged "
+                  "into");
+  }
+  *shard = spec;
+  return true;
+}
+
 int run_command(const RunArgs& args) {
+  std::optional<pipeline::ShardSpec> shard;
+  if (!read_shard_options(args, &shard)) return 2;
   pipeline::LoadedConfig loaded = pipeline::load_config_file(args.config);
   if (!loaded.errors.empty()) {
     std::cerr << pipeline::format_config_errors(args.config, loaded.errors);
@@ -50,6 +85,7 @@ int run_command(const RunArgs& args) {
   req.only = args.only;
   req.progress = isatty(2) != 0;
   req.keep_stale = args.keep_stale;
+  req.shard = shard;
   req.footfall_version = FOOTFALL_VERSION;
   req.config_arg = args.config;
   req.input_args = args.inputs;
@@ -102,6 +138,12 @@ const Registrar kRun{
       sub.add_flag("--keep-stale", args->keep_stale,
                    "Keep the outputs the previous manifest listed that this run does not write (default: a "
                    "full run removes them, so OUT holds only what manifest.json lists)");
+      sub.add_option("--shard", args->shard,
+                     "Convert only shard I of N (I from 0, e.g. 2/4: a Slurm array task id or a Kubernetes "
+                     "completion index) into OUT; join the N shards' folders with footfall merge (docs/cluster.md)");
+      sub.add_option("--balance", args->balance,
+                     "With --shard: how clips are assigned to shards: id (the default: by a hash of the clip id, so "
+                     "adding clips moves no other) or frames (about equal frame counts, for a fixed corpus)");
       sub.add_flag("--print-config", args->print_config, "Print the effective config as YAML and exit");
       return [args] { return run_command(*args); };
     }};
