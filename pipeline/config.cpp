@@ -74,14 +74,14 @@ void overlay(ClipSettings& base, const ClipSettings& over) {
   if (!over.asf_skeleton.empty()) base.asf_skeleton = over.asf_skeleton;
 }
 
+}  // namespace
+
 std::string absolute_path(const std::string& p) {
   std::error_code ec;
   fs::path abs = fs::absolute(fs::path(p), ec);
   if (ec) abs = fs::path(p);
   return abs.lexically_normal().string();
 }
-
-}  // namespace
 
 std::string config_fingerprint(const RunConfig& config) {
   const std::string text = config_detail::canonical_yaml(config, false);

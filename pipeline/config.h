@@ -249,6 +249,10 @@ std::string format_config_errors(const std::string& path, const std::vector<Conf
 void apply_cli_overrides(RunConfig& config, const std::vector<std::string>& inputs,
                          const std::string& out_dir, std::optional<int> threads);
 
+// A path given on the command line as the run records it: absolute (against the working
+// directory) and lexically normal.
+std::string absolute_path(const std::string& path);
+
 // Checks what validation of the text cannot: at least one input root, every root an
 // existing folder, every target file and explicit ASF skeleton an existing file. Call
 // after apply_cli_overrides and before the run starts. Positions come from

@@ -23,7 +23,8 @@ bool footfall_file_name(std::string_view name) {
   return in(kCorpusFileNames) || in(kClipFileNames);
 }
 
-// A relative '/'-separated path that stays inside the folder it is relative to.
+}  // namespace
+
 bool stays_inside(std::string_view path) {
   if (path.empty() || path.front() == '/' || path.find('\\') != std::string_view::npos) return false;
   std::size_t start = 0;
@@ -36,8 +37,6 @@ bool stays_inside(std::string_view path) {
   }
 }
 
-// Every folder on the way from out_dir to rel's file is a real folder (no symbolic link),
-// and the file itself a regular file.
 bool reached_without_links(const fs::path& out_dir, std::string_view rel) {
   fs::path p = out_dir;
   const fs::path r{std::string(rel)};
@@ -50,6 +49,8 @@ bool reached_without_links(const fs::path& out_dir, std::string_view rel) {
   }
   return true;
 }
+
+namespace {
 
 // Whether the file still holds what Footfall wrote there.
 bool still_footfalls(const fs::path& file, const ListedFile& listed) {

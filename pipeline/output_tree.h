@@ -27,6 +27,14 @@ inline constexpr std::array<std::string_view, 5> kClipFileNames{"clip.json", "mo
 // inside OUT) are not entered. Returns how many files were removed. Never throws.
 int remove_temp_files(const std::filesystem::path& out_dir, const std::vector<std::filesystem::path>& skip);
 
+// A relative '/'-separated path that stays inside the folder it is relative to: not empty
+// or absolute, no backslash, no empty, '.' or '..' component.
+bool stays_inside(std::string_view path);
+
+// Every folder on the way from dir to rel's file (rel: stays_inside) is a real folder, not
+// a symbolic link, and the file itself a regular file.
+bool reached_without_links(const std::filesystem::path& dir, std::string_view rel);
+
 // One file a manifest says Footfall wrote.
 struct ListedFile {
   std::string path;     // relative to OUT, '/' separated
