@@ -67,7 +67,8 @@ std::optional<std::vector<OutcomePtr>> outcomes_of_manifest(const io::CorpusMani
     const auto status = status_from(e.status);
     if (!status) return std::nullopt;
     job->status = *status;
-    job->stage = e.error ? e.stage : "record";
+    // The stage the run gave: the failing one; "scan" for a clip fail-fast never started.
+    job->stage = e.error ? e.stage : job->status == ClipStatus::NotRun ? "scan" : "record";
     if (job->status == ClipStatus::Failed) {
       if (!e.error) return std::nullopt;
       job->error = e.error;

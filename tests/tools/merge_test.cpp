@@ -207,6 +207,20 @@ TEST(Merge, ShardsBalancedByFramesAreDeterministicAndMergeToTheSameTree) {
   fs::remove_all(c.dir);
 }
 
+TEST(Merge, OneFailFastShardMergedEqualsAFailFastRun) {
+  FOOTFALL_REQUIRE_EXE();
+  const Corpus c = make_corpus("merge-fail-fast", kQuickOutputs);
+  // One clip at a time in id order: bad/garbage fails first, the other 7 are never started.
+  write_bytes(c.config, test::read_text(c.config) + "run: {max_clips_in_flight: 1}\n");
+  const fs::path single = single_run(c, "--fail-fast --threads 1", 1);
+  ASSERT_EQ(manifest_of(single)["counts"]["not_run"], 7);
+  const std::vector<fs::path> shards = run_shards(c, c.dir / "shards", 1, "--fail-fast --threads 1");
+  const Outcome o = merge(c.dir / "out", shards);
+  EXPECT_EQ(o.code, 1) << o.output;
+  expect_same_tree_but_timings(single, c.dir / "out");
+  fs::remove_all(c.dir);
+}
+
 // The merge's refusal: exit 2, each message, "nothing written" and no OUT.
 void expect_refused(const fs::path& out, const std::vector<fs::path>& shards, const std::vector<std::string>& says) {
   const Outcome o = merge(out, shards);
