@@ -62,6 +62,7 @@ if(FOOTFALL_BUILD_TESTS)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tools/CMakeLists.txt)
     add_subdirectory(tools)
   endif()
+  add_subdirectory(cluster)
 
   # The Python package (tools/python), where it is built: pytest on tests/python, against
   # the package in the build tree.
