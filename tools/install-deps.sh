@@ -11,7 +11,7 @@ packages=(
   assimp-utils libassimp-dev openexr openimageio-tools python3-openimageio python3-numpy
   pybind11-dev python3-dev python3-pytest
   python3-torch python3-scipy python3-tqdm  # HumanML3D's own code, the oracle of tests/python/test_humanml3d.py
-  slurm-wlm  # tests/cluster: a private single-node Slurm
+  slurm-wlm python3-yaml  # tests/cluster: a private single-node Slurm; the Kubernetes manifest's check
 )
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
