@@ -188,9 +188,15 @@ bool within(const fs::path& a, const fs::path& b) {
 void check_out(const std::string& out, const std::vector<Shard>& shards, std::vector<std::string>& errors) {
   std::error_code ec;
   const fs::path o = fs::weakly_canonical(out, ec);
+  if (ec) {
+    errors.push_back(out + ": cannot resolve: " + ec.message());
+    return;
+  }
   for (const Shard& s : shards) {
     const fs::path f = fs::weakly_canonical(s.folder, ec);
-    if (within(o, f)) {
+    if (ec) {
+      errors.push_back(s.folder + ": cannot resolve: " + ec.message());
+    } else if (within(o, f)) {
       errors.push_back(fmt::format("{}: the merged folder would be in shard folder {}: give it a folder of its own", out,
                                    s.folder));
     } else if (within(f, o)) {
