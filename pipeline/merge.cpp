@@ -1,9 +1,6 @@
 #include "pipeline/merge.h"
 
-#include <sys/stat.h>
-
 #include <algorithm>
-#include <cerrno>
 #include <filesystem>
 #include <map>
 #include <optional>
@@ -206,21 +203,6 @@ void check_out(const std::string& out, const std::vector<Shard>& shards, std::ve
   }
 }
 
-// Whether a write to out/rel stays inside out and replaces nothing but a regular file:
-// every folder on the way that exists is a real folder, and the file is absent or regular.
-bool safe_destination(const fs::path& out, std::string_view rel) {
-  fs::path p = out;
-  const fs::path r{std::string(rel)};
-  for (auto it = r.begin(); it != r.end(); ++it) {
-    p /= *it;
-    struct stat st {};
-    if (::lstat(p.c_str(), &st) != 0) return errno == ENOENT;
-    const bool last = std::next(it) == r.end();
-    if (last ? !S_ISREG(st.st_mode) : !S_ISDIR(st.st_mode)) return false;
-  }
-  return true;
-}
-
 enum class Copied { Written, Unchanged, Failed };
 
 // One listed file of a shard copied to out under the same path, checked on the way.
@@ -245,7 +227,7 @@ Copied copy_listed(const Shard& s, const fs::path& out, const std::string& rel, 
                          "/manifest.json records");
   }
   const fs::path dst = out / rel;
-  if (!safe_destination(out, rel)) {
+  if (!reached_without_links(out, rel, /*missing_ok=*/true)) {
     return fail(dst.string(), "a symbolic link, folder, device or FIFO is there or on the way: not replaced");
   }
   std::error_code ec;

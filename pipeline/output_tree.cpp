@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <set>
 
 #include <nlohmann/json.hpp>
@@ -37,13 +38,13 @@ bool stays_inside(std::string_view path) {
   }
 }
 
-bool reached_without_links(const fs::path& out_dir, std::string_view rel) {
+bool reached_without_links(const fs::path& out_dir, std::string_view rel, bool missing_ok) {
   fs::path p = out_dir;
   const fs::path r{std::string(rel)};
   for (auto it = r.begin(); it != r.end(); ++it) {
     p /= *it;
     struct stat st {};
-    if (::lstat(p.c_str(), &st) != 0) return false;
+    if (::lstat(p.c_str(), &st) != 0) return missing_ok && errno == ENOENT;
     const bool last = std::next(it) == r.end();
     if (last ? !S_ISREG(st.st_mode) : !S_ISDIR(st.st_mode)) return false;
   }

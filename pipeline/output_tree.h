@@ -32,8 +32,9 @@ int remove_temp_files(const std::filesystem::path& out_dir, const std::vector<st
 bool stays_inside(std::string_view path);
 
 // Every folder on the way from dir to rel's file (rel: stays_inside) is a real folder, not
-// a symbolic link, and the file itself a regular file.
-bool reached_without_links(const std::filesystem::path& dir, std::string_view rel);
+// a symbolic link, and the file itself a regular file. missing_ok: the file, and folders on
+// the way, may also not exist yet (a write there creates them inside dir).
+bool reached_without_links(const std::filesystem::path& dir, std::string_view rel, bool missing_ok = false);
 
 // One file a manifest says Footfall wrote.
 struct ListedFile {

@@ -9,6 +9,7 @@
 #include "core/error.h"
 #include "pipeline/merge.h"
 #include "tools/footfall/command.h"
+#include "tools/footfall/tidy_notes.h"
 
 namespace footfall::cli {
 namespace {
@@ -30,12 +31,8 @@ int merge_command(const MergeArgs& args) {
     return pipeline::merge_exit_code(m);
   }
   for (const core::Error& e : m.file_errors) std::cerr << core::format_error(e) << "\n";
-  for (const std::string& kept : m.stale_files_kept)
-    std::cerr << fmt::format("footfall merge: kept {}/{}: the previous manifest listed it, but it changed since\n",
-                             m.out_dir, kept);
-  std::string tidied;
-  if (m.stale_files_removed > 0) tidied += fmt::format("; removed {} stale outputs", m.stale_files_removed);
-  if (m.temp_files_removed > 0) tidied += fmt::format("; removed {} temporary files", m.temp_files_removed);
+  print_stale_kept("merge", m.out_dir, m.stale_files_kept);
+  const std::string tidied = tidied_note(m.stale_files_removed, m.temp_files_removed);
   std::cerr << fmt::format("footfall merge: {} shards, {} clips: {} converted, {} up to date, {} failed, {} not run; "
                            "{} files copied, {} already there{} in {:.2f} s -> {}\n",
                            args.shards.size(), m.clips, m.converted, m.skipped, m.failed, m.not_run, m.files_copied,

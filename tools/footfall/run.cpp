@@ -15,6 +15,7 @@
 #include "pipeline/run.h"
 #include "pipeline/shard.h"
 #include "tools/footfall/command.h"
+#include "tools/footfall/tidy_notes.h"
 
 namespace footfall::cli {
 namespace {
@@ -96,12 +97,8 @@ int run_command(const RunArgs& args) {
   }
   const pipeline::RunSummary& s = outcome.summary;
   for (const pipeline::ClipFailure& f : s.failures) std::cerr << core::format_error(f.error) << "\n";
-  for (const std::string& kept : s.stale_files_kept)
-    std::cerr << fmt::format("footfall run: kept {}/{}: the previous manifest listed it, but it changed since\n",
-                             s.out_dir, kept);
-  std::string tidied;
-  if (s.stale_files_removed > 0) tidied += fmt::format("; removed {} stale outputs", s.stale_files_removed);
-  if (s.temp_files_removed > 0) tidied += fmt::format("; removed {} temporary files", s.temp_files_removed);
+  print_stale_kept("run", s.out_dir, s.stale_files_kept);
+  const std::string tidied = tidied_note(s.stale_files_removed, s.temp_files_removed);
   std::cerr << fmt::format("footfall run: {} clips: {} converted, {} up to date, {} failed, {} not run; {} outputs "
                            "in {:.2f} s{} -> {}\n",
                            s.clips, s.converted, s.skipped, s.failed, s.not_run, s.outputs, s.wall_s, tidied,
