@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <set>
 
 #include <nlohmann/json.hpp>
@@ -29,7 +30,8 @@ bool in_artefact_folder(const fs::path& out_dir, const fs::path& file) {
   return !rel.empty() && rel.begin()->string() == kHumanMl3dFolder;
 }
 
-// A relative '/'-separated path that stays inside the folder it is relative to.
+}  // namespace
+
 bool stays_inside(std::string_view path) {
   if (path.empty() || path.front() == '/' || path.find('\\') != std::string_view::npos) return false;
   std::size_t start = 0;
@@ -42,20 +44,20 @@ bool stays_inside(std::string_view path) {
   }
 }
 
-// Every folder on the way from out_dir to rel's file is a real folder (no symbolic link),
-// and the file itself a regular file.
-bool reached_without_links(const fs::path& out_dir, std::string_view rel) {
+bool reached_without_links(const fs::path& out_dir, std::string_view rel, bool missing_ok) {
   fs::path p = out_dir;
   const fs::path r{std::string(rel)};
   for (auto it = r.begin(); it != r.end(); ++it) {
     p /= *it;
     struct stat st {};
-    if (::lstat(p.c_str(), &st) != 0) return false;
+    if (::lstat(p.c_str(), &st) != 0) return missing_ok && errno == ENOENT;
     const bool last = std::next(it) == r.end();
     if (last ? !S_ISREG(st.st_mode) : !S_ISDIR(st.st_mode)) return false;
   }
   return true;
 }
+
+namespace {
 
 // Whether the file still holds what Footfall wrote there.
 bool still_footfalls(const fs::path& file, const ListedFile& listed) {

@@ -29,6 +29,15 @@ inline constexpr std::array<std::string_view, 6> kClipFileNames{"clip.json", "mo
 // inside OUT) are not entered. Returns how many files were removed. Never throws.
 int remove_temp_files(const std::filesystem::path& out_dir, const std::vector<std::filesystem::path>& skip);
 
+// A relative '/'-separated path that stays inside the folder it is relative to: not empty
+// or absolute, no backslash, no empty, '.' or '..' component.
+bool stays_inside(std::string_view path);
+
+// Every folder on the way from dir to rel's file (rel: stays_inside) is a real folder, not
+// a symbolic link, and the file itself a regular file. missing_ok: the file, and folders on
+// the way, may also not exist yet (a write there creates them inside dir).
+bool reached_without_links(const std::filesystem::path& dir, std::string_view rel, bool missing_ok = false);
+
 // One file a manifest says Footfall wrote.
 struct ListedFile {
   std::string path;     // relative to OUT, '/' separated
