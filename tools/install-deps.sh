@@ -11,6 +11,7 @@ packages=(
   assimp-utils libassimp-dev openexr openimageio-tools python3-openimageio python3-numpy
   pybind11-dev python3-dev python3-pytest
   python3-torch python3-scipy python3-tqdm  # HumanML3D's own code, the oracle of tests/python/test_humanml3d.py
+  chromium  # renders report.html headless in tests/tools/nightly_test.py (the browser test)
 )
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi

@@ -47,3 +47,27 @@ add_test(NAME cli.retarget_output_paths_stdout_links_fifos_devices_folders
 
 # GoogleTest runs of the CLI (tests/tools/*_test.cpp) are the footfall_tools_tests binary
 # of tests/CMakeLists.txt.
+
+# footfall diff and footfall report on two runs of data/, the second with one input damaged
+# and one target changed (tests/tools/nightly_test.py). The browser test renders report.html
+# with headless chromium and is skipped (exit 77) where chromium or python3-openimageio is
+# not installed. The tests share the two runs, so they hold one lock.
+if(FOOTFALL_PYTHON_EXECUTABLE)
+  set(nightly_python ${FOOTFALL_PYTHON_EXECUTABLE})
+else()
+  find_program(nightly_python NAMES python3)
+endif()
+if(nightly_python)
+  foreach(part setup diff html browser)
+    add_test(NAME cli.nightly_${part}
+             COMMAND ${nightly_python} ${CMAKE_CURRENT_SOURCE_DIR}/nightly_test.py $<TARGET_FILE:footfall>
+                     ${PROJECT_SOURCE_DIR} ${FOOTFALL_CLI_OUT}/nightly ${part})
+    set_tests_properties(cli.nightly_${part} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300
+                         RESOURCE_LOCK footfall_nightly_runs)
+    if(part STREQUAL "setup")
+      set_tests_properties(cli.nightly_${part} PROPERTIES FIXTURES_SETUP nightly_runs)
+    else()
+      set_tests_properties(cli.nightly_${part} PROPERTIES FIXTURES_REQUIRED nightly_runs)
+    endif()
+  endforeach()
+endif()
