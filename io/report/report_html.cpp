@@ -239,6 +239,11 @@ H diff_section(const RunDiff& d, const std::string& old_label, const std::string
     inputs += "<li>" + html_escape(c.id) + " (" + html_escape(c.input) + ")</li>";
   }
   block("Changed inputs", d.changed_inputs.size(), inputs);
+  if (!d.unhashed_inputs.empty()) {
+    o += "<p>Inputs not compared (the new run failed before it loaded and hashed them): ";
+    for (std::size_t k = 0; k < d.unhashed_inputs.size(); ++k) o += (k ? ", " : "") + html_escape(d.unhashed_inputs[k]);
+    o += ".</p>\n";
+  }
   H targets;
   for (const TargetChange& t : d.changed_targets) {
     targets += "<li>" + html_escape(t.name) + ": <code>" + html_escape(t.old_spec) + "</code> &rarr; <code>" +

@@ -259,7 +259,8 @@ def check_html(exe, src, work):
     diff(exe, old, new, out=os.path.join(work, "html-diff"))
     page, c = check_page(os.path.join(new, "report.html"), 4)
     top = page.index("Changes since the previous run")
-    if top > page.index("<svg") or DAMAGED not in page[top:page.index("</section>")]:
+    section = page[top:page.index("</section>")]
+    if top > page.index("<svg") or DAMAGED not in section or "Inputs not compared" not in section:
         fail("the diff's findings are not at the top of report.html")
     # Every string from data is escaped: a target name with markup (its tensors are then not
     # found, so its plots become notes: the SVG count is not checked).
@@ -286,7 +287,53 @@ def check_html(exe, src, work):
     page, c = check_page(os.path.join(evil, "report.html"), None)
     if "<b>" in page or "&lt;b&gt;x&lt;/b&gt;&amp;amp;&#39;" not in page:
         fail("a target name from data is not escaped")
+    check_joint_map(exe, src, work)
     print("html: ok")
+
+
+def check_joint_map(exe, src, work):
+    """The plots find the feet with the run's joint map while its config still loads with the
+    run's fingerprint, else by name: a map that takes the toe joint for the toe tip shows."""
+    out = os.path.join(work, "mapped")
+    shutil.rmtree(out, ignore_errors=True)
+    config = os.path.join(work, "mapped.yaml")
+    with open(config, "w") as f:
+        f.write("""version: 1
+inputs:
+  roots: [%s]
+  globs: ["cmu-bvh/*.bvh"]
+  files:
+    - {match: "**/75_*.bvh", fps: 60}
+    - {match: "cmu-bvh/16_05.bvh", joint_map: {left.toe_tip: LeftToeBase, right.toe_tip: RightToeBase}}
+retarget:
+  targets: [{preset: uniform-60}]
+  methods: [copy]
+outputs:
+  artefacts: [tensor]
+""" % json.dumps(os.path.join(src, "data")))
+    r = run([exe, "run", config, "--out", out])
+    if r.returncode != 0:
+        fail("mapped run: " + r.stdout + r.stderr)
+
+    def plot_of(clip):
+        run([exe, "report", out])
+        with open(os.path.join(out, "report.html"), encoding="utf-8") as f:
+            page = f.read()
+        at = page.index("<h3>" + clip + " ")
+        return page[at:page.index("</p>", page.index("</svg>", at))]
+
+    mapped = plot_of("cmu-bvh/16_05")
+    if "left toe (LeftToeBase)" not in mapped or "by the joint map of" not in mapped:
+        fail("the config's joint map was not applied:\n" + mapped)
+    if "left toe (LeftToeBase_End)" not in plot_of("cmu-bvh/07_12"):
+        fail("a clip without a map lost its toe tip")
+    os.rename(config, config + ".moved")
+    try:
+        detected = plot_of("cmu-bvh/16_05")
+    finally:
+        os.rename(config + ".moved", config)
+    if "left toe (LeftToeBase_End)" not in detected or "by joint name" not in detected:
+        fail("without its config the feet are not found by name:\n" + detected)
 
 
 def check_browser(exe, src, work):
