@@ -12,6 +12,7 @@ packages=(
   pybind11-dev python3-dev python3-pytest
   python3-torch python3-scipy python3-tqdm  # HumanML3D's own code, the oracle of tests/python/test_humanml3d.py
   slurm-wlm python3-yaml  # tests/cluster: a private single-node Slurm; the Kubernetes manifest's check
+  chromium  # renders report.html headless in tests/tools/nightly_test.py (the browser test)
 )
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
