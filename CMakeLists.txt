@@ -31,14 +31,18 @@ footfall_require(CLI11 libcli11-dev CONFIG)
 footfall_require(fmt libfmt-dev CONFIG)
 footfall_require(FastFloat libfast-float-dev CONFIG)
 footfall_require(OpenSSL libssl-dev)
-# libdeflate ships a pkg-config file only (Debian 12).
-find_package(PkgConfig QUIET)
-if(PkgConfig_FOUND)
-  pkg_check_modules(libdeflate QUIET IMPORTED_TARGET libdeflate)
-endif()
+# libdeflate and libzip through pkg-config: Debian 12's libdeflate ships no CMake config,
+# and its libzip CMake config also requires the zipcmp, zipmerge and ziptool programs,
+# which libzip-dev does not install.
+footfall_require(PkgConfig pkg-config)
+pkg_check_modules(libdeflate QUIET IMPORTED_TARGET libdeflate)
 if(NOT libdeflate_FOUND)
   message(FATAL_ERROR "Footfall needs libdeflate: install the Debian package 'libdeflate-dev' "
                       "(or run tools/install-deps.sh)")
+endif()
+pkg_check_modules(LIBZIP QUIET IMPORTED_TARGET libzip)
+if(NOT LIBZIP_FOUND)
+  message(FATAL_ERROR "Footfall needs libzip: install the Debian package 'libzip-dev' (or run tools/install-deps.sh)")
 endif()
 if(FOOTFALL_BUILD_TESTS)
   footfall_require(GTest libgtest-dev CONFIG)

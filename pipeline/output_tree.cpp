@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <set>
 
 #include <nlohmann/json.hpp>
@@ -23,7 +24,14 @@ bool footfall_file_name(std::string_view name) {
   return in(kCorpusFileNames) || in(kClipFileNames);
 }
 
-// A relative '/'-separated path that stays inside the folder it is relative to.
+// Under OUT/humanml3d/ (the humanml3d artefact's folder), where every file is Footfall's.
+bool in_artefact_folder(const fs::path& out_dir, const fs::path& file) {
+  const fs::path rel = file.lexically_relative(out_dir);
+  return !rel.empty() && rel.begin()->string() == kHumanMl3dFolder;
+}
+
+}  // namespace
+
 bool stays_inside(std::string_view path) {
   if (path.empty() || path.front() == '/' || path.find('\\') != std::string_view::npos) return false;
   std::size_t start = 0;
@@ -36,20 +44,20 @@ bool stays_inside(std::string_view path) {
   }
 }
 
-// Every folder on the way from out_dir to rel's file is a real folder (no symbolic link),
-// and the file itself a regular file.
-bool reached_without_links(const fs::path& out_dir, std::string_view rel) {
+bool reached_without_links(const fs::path& out_dir, std::string_view rel, bool missing_ok) {
   fs::path p = out_dir;
   const fs::path r{std::string(rel)};
   for (auto it = r.begin(); it != r.end(); ++it) {
     p /= *it;
     struct stat st {};
-    if (::lstat(p.c_str(), &st) != 0) return false;
+    if (::lstat(p.c_str(), &st) != 0) return missing_ok && errno == ENOENT;
     const bool last = std::next(it) == r.end();
     if (last ? !S_ISREG(st.st_mode) : !S_ISDIR(st.st_mode)) return false;
   }
   return true;
 }
+
+namespace {
 
 // Whether the file still holds what Footfall wrote there.
 bool still_footfalls(const fs::path& file, const ListedFile& listed) {
@@ -83,7 +91,10 @@ int remove_temp_files(const fs::path& out_dir, const std::vector<fs::path>& skip
       }
       if (!fs::is_regular_file(st)) continue;
       const std::optional<std::string> target = io::temp_file_target(it->path().filename().string());
-      if (target && footfall_file_name(*target) && ::unlink(it->path().c_str()) == 0) ++removed;
+      if (target && (footfall_file_name(*target) || in_artefact_folder(out_dir, it->path())) &&
+          ::unlink(it->path().c_str()) == 0) {
+        ++removed;
+      }
     }
   } catch (...) {
     // Housekeeping is best effort: a leftover temporary file is harmless.

@@ -5,12 +5,14 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config
   libeigen3-dev libtbb-dev libopenexr-dev libdeflate-dev
-  libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfmt-dev libfast-float-dev libssl-dev
+  libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfmt-dev libfast-float-dev libssl-dev libzip-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev
   assimp-utils libassimp-dev openexr openimageio-tools python3-openimageio python3-numpy
   pybind11-dev python3-dev python3-pytest
   python3-torch python3-scipy python3-tqdm  # HumanML3D's own code, the oracle of tests/python/test_humanml3d.py
+  slurm-wlm python3-yaml  # tests/cluster: a private single-node Slurm; the Kubernetes manifest's check
+  chromium  # renders report.html headless in tests/tools/nightly_test.py (the browser test)
 )
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi

@@ -101,6 +101,15 @@ void visit_manifest(V& v, S& m) {
     f.field("sha256", x.sha256);
     f.field("clip", x.clip);
   });
+  v.optional_object("shard", m.shard, [](V& w, auto& x) {
+    w.field("index", x.index);
+    w.field("count", x.count);
+    w.field("balance", x.balance);
+    w.field("corpus_clips", x.corpus_clips);
+    w.field("corpus_sha256", x.corpus_sha256);
+    w.field("rerun_config", x.rerun_config);
+    w.field("rerun_inputs", x.rerun_inputs);
+  });
   v.field("timings", m.timings);
 }
 
@@ -125,13 +134,6 @@ bool parse_method_label(const std::string& label, core::RetargetStats* r) {
 }
 
 std::string g(double v) { return fmt::format("{:.6g}", v); }
-
-std::string csv_field(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string o = "\"";
-  for (char c : s) o += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return o + "\"";
-}
 
 std::string shell_quote(const std::string& s) {
   if (!s.empty() && s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-./=+:,") ==
@@ -305,6 +307,13 @@ std::optional<std::vector<core::RetargetStats>> parse_summary_csv(std::string_vi
     out.push_back(std::move(r));
   }
   return out;
+}
+
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string o = "\"";
+  for (char c : s) o += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return o + "\"";
 }
 
 }  // namespace footfall::io

@@ -85,6 +85,19 @@ struct StaleFile {
   std::string clip;  // the clip id it belonged to
 };
 
+// A shard's place in a sharded run (`footfall run --shard I/N`, pipeline/shard.h): what
+// `footfall merge` checks before it joins shards.
+struct ShardInfo {
+  int index = 0;  // I, 0-based
+  int count = 1;  // N
+  std::string balance;  // pipeline::kShardBalanceNames: "id" or "frames"
+  int corpus_clips = 0;  // clips of the whole corpus, every shard's
+  std::string corpus_sha256;  // of every clip id of the corpus, sorted, each followed by '\n'
+  // How the shard was started, for the merged report's re-run commands (CorpusReport).
+  std::string rerun_config;
+  std::vector<std::string> rerun_inputs;
+};
+
 struct CorpusManifest {
   std::string footfall_version;
   std::string config;  // the config file's path
@@ -94,6 +107,7 @@ struct CorpusManifest {
   RunCounts counts;
   std::vector<ClipEntry> clips;  // in clip order; their rows are not written
   std::vector<StaleFile> stale;  // written only when there are any
+  std::optional<ShardInfo> shard;  // a shard's manifest only
   std::string timings = "run-log.json";
 };
 
@@ -104,6 +118,10 @@ std::string format_manifest_json(const CorpusManifest& manifest);
 // Reads a manifest.json back (an --only run merges into it). Errors as for
 // parse_clip_entry_json; an error code that core does not name is refused.
 core::Result<CorpusManifest> parse_manifest_json(std::string_view text, const std::string& path);
+
+// A CSV field (RFC 4180): as it is, or double-quoted with '"' doubled when it holds a
+// comma, a quote or a newline.
+std::string csv_field(const std::string& s);
 
 // OUT/summary.csv: a header, then one line per record sorted by clip, target name and
 // method label (core::method_label); numbers to 6 significant digits.
