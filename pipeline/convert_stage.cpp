@@ -11,6 +11,7 @@
 
 #include "core/proportions.h"
 #include "pipeline/artefacts.h"
+#include "pipeline/progress.h"
 #include "pipeline/retarget_clip.h"
 #include "pipeline/stages.h"
 
@@ -248,7 +249,8 @@ io::ClipEntry clip_entry(const RunContext& ctx, const ParsedClip& clip) {
 }
 
 
-void convert(const RunContext& ctx, ItemBufferStore& buffers, const ParsedClip& clip, ClipOutcome& job) {
+void convert(const RunContext& ctx, ItemBufferStore& buffers, ProgressReporter* progress, const ParsedClip& clip,
+             ClipOutcome& job) {
   const size_t n_variants = ctx.variants.size();
   std::vector<ItemResult> items(ctx.targets.size() * n_variants);
   const auto convert_one = [&](size_t i) {
@@ -261,6 +263,7 @@ void convert(const RunContext& ctx, ItemBufferStore& buffers, const ParsedClip& 
       items[i].error = core::make_error(core::ErrorCode::Internal, job.task.path, 0, 0, "unknown exception");
       items[i].stage = "internal";
     }
+    if (progress != nullptr) progress->item_done(job.task.index, static_cast<int>(items.size()));
   };
   // Isolated: a thread waiting for this clip's items takes only this clip's items, never
   // another clip's ConvertStage, so at most `threads` clips hold their items' results at
@@ -324,7 +327,7 @@ std::optional<core::Error> over_time_limit(const RunContext& ctx, const ClipOutc
 OutcomePtr ConvertStage::operator()(const ParsedPtr& parsed) const {
   auto outcome = std::make_shared<ClipOutcome>(parsed->outcome);
   try {
-    if (outcome->status == ClipStatus::Converted) convert(*ctx, *buffers, *parsed, *outcome);
+    if (outcome->status == ClipStatus::Converted) convert(*ctx, *buffers, progress, *parsed, *outcome);
   } catch (const std::exception& e) {
     outcome->fail("internal", core::make_error(core::ErrorCode::Internal, outcome->task.path, 0, 0, e.what()));
   } catch (...) {

@@ -40,6 +40,7 @@ std::optional<io::ClipEntry> up_to_date_entry(const RunContext& ctx, const ClipT
 
 void parse(const RunContext* ctx, ParsedClip& p) {
   ClipOutcome& job = p.outcome;
+  job.started = Clock::now();
   const RunConfig& cfg = *ctx->cfg;
   if (cfg.run.incremental) {
     const auto t0 = Clock::now();
@@ -58,7 +59,6 @@ void parse(const RunContext* ctx, ParsedClip& p) {
   }
   job.stage = "parse";
   auto t0 = Clock::now();
-  job.started = t0;
   const ClipSettings settings = resolve_clip_settings(cfg.inputs, job.task.root_index, job.task.rel_path);
   auto loaded = load_clip(job.task.path, to_load_options(settings));
   job.times.parse_s += seconds_since(t0);

@@ -2,8 +2,11 @@
 // the output-file helpers.
 #include <cstdio>
 
+#include <nlohmann/json.hpp>
+
 #include "io/file_bytes.h"
 #include "io/hash.h"
+#include "pipeline/progress.h"
 #include "pipeline/stages.h"
 
 namespace footfall::pipeline {
@@ -52,22 +55,26 @@ core::Result<io::OutputFile> hash_output(const RunContext& ctx, const std::strin
   return io::OutputFile{rel, io::sha256_hex(*bytes), bytes->size()};
 }
 
-void Progress::update(std::int64_t clip_frames) {
-  ++done;
-  frames += clip_frames;
-  if (!enabled) return;
-  const double t = seconds_since(start);
-  const double eta = done > 0 ? t / done * (total - done) : 0.0;
-  std::fprintf(stderr, "\r[%d/%d clips] %.0f frames/s, ETA %.0f s   ", done, total,
-               t > 0 ? static_cast<double>(frames) / t : 0.0, eta);
-  if (done == total) std::fprintf(stderr, "\n");
-  std::fflush(stderr);
-}
-
 void RecordStage::operator()(OutcomePtr outcome) const {
   try {
     if (outcome->status == ClipStatus::Failed && fail_fast) stop->store(true);
-    progress->update(outcome->frames);
+    progress->clip_done(outcome->task.index, outcome->status, outcome->frames);
+    if (log_json != nullptr) {
+      // One line per clip as it finishes (record order, which depends on threads): a log
+      // to follow, not an output; OUT/manifest.json is the sorted record.
+      nlohmann::json e = {{"event", "clip"},
+                          {"clip", outcome->task.id},
+                          {"input", outcome->task.path},
+                          {"status", status_name(outcome->status)},
+                          {"stage", outcome->stage},
+                          {"frames", outcome->frames},
+                          {"outputs", outcome->entry.outputs.size()},
+                          {"seconds", seconds_since(outcome->started)}};
+      if (outcome->error) e["error"] = core::format_error(*outcome->error);
+      const std::string line = e.dump() + "\n";
+      std::fwrite(line.data(), 1, line.size(), log_json);
+      std::fflush(log_json);
+    }
     results->push_back(std::move(outcome));
   } catch (...) {
     // push_back can only fail on allocation; the outcome is lost but the slot returns.

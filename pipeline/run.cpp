@@ -4,6 +4,9 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -21,6 +24,7 @@
 #include "pipeline/artefacts.h"
 #include "pipeline/corpus.h"
 #include "pipeline/output_tree.h"
+#include "pipeline/progress.h"
 #include "pipeline/scan.h"
 #include "pipeline/stages.h"
 #include "pipeline/targets.h"
@@ -133,20 +137,27 @@ std::optional<PreparedRun> prepare_run(const RunRequest& req, RunOutcome& outcom
 // The graph
 
 // One outcome per task, in task order; tasks fail-fast never started are NotRun.
-std::vector<OutcomePtr> run_graph(const RunContext& ctx, const std::vector<ClipTask>& tasks, bool show_progress) {
+std::vector<OutcomePtr> run_graph(const RunContext& ctx, const std::vector<ClipTask>& tasks, const RunRequest& req,
+                                  std::FILE* log_json, bool* interrupted) {
   const RunConfig& cfg = *ctx.cfg;
   std::vector<OutcomePtr> results;
   results.reserve(tasks.size());
-  Progress progress;
-  progress.enabled = show_progress;
-  progress.total = static_cast<int>(tasks.size());
+  std::vector<std::uint64_t> bytes;
+  bytes.reserve(tasks.size());
+  for (const ClipTask& t : tasks) {
+    std::error_code ec;
+    const auto size = fs::file_size(t.path, ec);
+    bytes.push_back(ec ? 0 : static_cast<std::uint64_t>(size));
+  }
+  ProgressReporter progress(req.progress, req.progress_interval_s, std::move(bytes));
   std::atomic<bool> stop{false};
   std::size_t next = 0;
 
   // scan -> limiter -> parse -> convert -> record -> the limiter's decrementer.
   flow::graph g;
   flow::input_node<ClipTask> scan(g, [&](tbb::flow_control& fc) -> ClipTask {
-    if (next >= tasks.size() || stop.load()) {
+    if (req.interrupt != nullptr && req.interrupt->load()) *interrupted = true;
+    if (next >= tasks.size() || stop.load() || *interrupted) {
       fc.stop();
       return {};
     }
@@ -155,9 +166,9 @@ std::vector<OutcomePtr> run_graph(const RunContext& ctx, const std::vector<ClipT
   flow::limiter_node<ClipTask> in_flight(g, static_cast<size_t>(std::max(1, cfg.run.max_clips_in_flight)));
   flow::function_node<ClipTask, ParsedPtr> parse(g, flow::unlimited, ParseStage{&ctx});
   ItemBufferStore item_buffers;
-  flow::function_node<ParsedPtr, OutcomePtr> convert(g, flow::unlimited, ConvertStage{&ctx, &item_buffers});
+  flow::function_node<ParsedPtr, OutcomePtr> convert(g, flow::unlimited, ConvertStage{&ctx, &item_buffers, &progress});
   flow::function_node<OutcomePtr, flow::continue_msg> record(
-      g, flow::serial, [stage = RecordStage{&results, &progress, &stop, cfg.run.fail_fast}](OutcomePtr o) {
+      g, flow::serial, [stage = RecordStage{&results, &progress, &stop, cfg.run.fail_fast, log_json}](OutcomePtr o) {
         stage(std::move(o));
         return flow::continue_msg{};
       });
@@ -168,6 +179,7 @@ std::vector<OutcomePtr> run_graph(const RunContext& ctx, const std::vector<ClipT
   flow::make_edge(record, in_flight.decrementer());
   scan.activate();
   g.wait_for_all();
+  progress.finish();
 
   for (std::size_t i = next; i < tasks.size(); ++i) {
     auto o = std::make_shared<ClipOutcome>();
@@ -313,26 +325,48 @@ core::Status write_run_log(const RunContext& ctx, const RunSummary& s, int threa
 RunOutcome run(const RunRequest& req) {
   RunOutcome outcome;
   const auto wall0 = Clock::now();
+  if (!req.log_json.empty()) {
+    std::error_code ec;
+    const auto st = fs::symlink_status(req.log_json, ec);
+    if (!ec && fs::exists(st) && !fs::is_regular_file(st)) {
+      outcome.config_errors.push_back(
+          {"--log-json", 0, 0, "'" + req.log_json + "' is not a regular file (a link, a folder or a device): not replaced"});
+      return outcome;
+    }
+  }
   std::optional<PreparedRun> prepared = prepare_run(req, outcome);
   if (!prepared) return outcome;
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> log(nullptr, &std::fclose);
+  if (!req.log_json.empty()) {
+    log.reset(std::fopen(req.log_json.c_str(), "wb"));
+    if (!log) {
+      outcome.config_errors.push_back({"--log-json", 0, 0, "cannot write '" + req.log_json + "': " + std::strerror(errno)});
+      return outcome;
+    }
+  }
+  bool interrupted = false;
   const RunConfig& cfg = req.config;
   const int threads = cfg.run.threads > 0 ? cfg.run.threads : tbb::info::default_concurrency();
   std::vector<OutcomePtr> results;
   {
     tbb::global_control control(tbb::global_control::max_allowed_parallelism, static_cast<size_t>(threads));
-    results = run_graph(prepared->ctx, prepared->tasks, req.progress);
+    results = run_graph(prepared->ctx, prepared->tasks, req, log.get(), &interrupted);
   }
   RunSummary& s = outcome.summary;
+  s.interrupted = interrupted;
   s.out_dir = prepared->ctx.out_dir.string();
   s.clips = static_cast<int>(prepared->tasks.size());
   std::vector<io::ClipEntry> clips = summarise(cfg, results, s);
-  std::optional<Corpus> corpus = corpus_of(req, *prepared, results, std::move(clips));
+  // Interrupted: the clips that finished have their clip.json (--incremental resumes from
+  // them); the corpus files stay as the last complete run left them.
+  std::optional<Corpus> corpus =
+      interrupted ? std::nullopt : corpus_of(req, *prepared, results, std::move(clips));
   std::vector<core::Status> written;
   if (corpus) {
     written = finish_artefacts(prepared->ctx, corpus->outcomes, &s.times);  // corpus-level artefact files
     for (core::Status& st : write_corpus_files(req, *prepared, std::move(*corpus), s)) written.push_back(std::move(st));
   } else {
-    s.corpus_files_written = false;  // --only without a previous run to merge into
+    s.corpus_files_written = false;  // interrupted, or --only without a previous run to merge into
   }
   s.wall_s = seconds_since(wall0);
   if (corpus) written.push_back(write_run_log(prepared->ctx, s, threads));
@@ -382,6 +416,7 @@ RunOutcome run_pipeline(const RunRequest& req) {
 int run_exit_code(const RunOutcome& outcome) {
   if (!outcome.config_errors.empty()) return 2;
   const RunSummary& s = outcome.summary;
+  if (s.interrupted) return 130;  // as a shell reports SIGINT
   return (s.failed > 0 || s.not_run > 0) ? 1 : 0;
 }
 

@@ -48,6 +48,7 @@
 // limb-vector-paper.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -59,11 +60,25 @@
 
 namespace footfall::pipeline {
 
+// How a run shows its progress on stderr (RunRequest::progress).
+enum class ProgressMode { Off, Terminal, Lines };
+
 struct RunRequest {
   RunConfig config;                 // validated, with CLI overrides applied
   std::vector<std::string> only;    // input files to run (absolute, or relative to the
                                     // working directory); empty = every scanned file
-  bool progress = false;            // one updating progress line on stderr
+  // Progress on stderr: Terminal, one updating line (within a clip too); Lines, a plain
+  // line every progress_interval_s (logs, batch jobs); Off.
+  ProgressMode progress = ProgressMode::Off;
+  double progress_interval_s = 10.0;
+  // --log-json: one JSON object per line for each clip as it finishes ("event": "clip", id,
+  // input, status, stage, frames, outputs, seconds, error). Opened before any work;
+  // empty = none.
+  std::string log_json;
+  // Set (by a signal handler, say) to stop scheduling clips: those in flight finish, the
+  // corpus files are not written, RunSummary::interrupted says so, and --incremental
+  // resumes. Null = never.
+  const std::atomic<bool>* interrupt = nullptr;
   bool keep_stale = false;          // keep outputs the previous manifest listed and this run
                                     // does not (default: a full run removes them)
   // Convert only this shard's clips of the corpus (pipeline/shard.h); the manifest records
@@ -123,6 +138,7 @@ struct RunSummary {
   int temp_files_removed = 0;   // left by interrupted runs
   int stale_files_removed = 0;  // listed by the previous manifest, not by this one
   std::vector<std::string> stale_files_kept;  // stale, but changed since Footfall wrote them
+  bool interrupted = false;  // RunRequest::interrupt was set: some clips were not run
 };
 
 struct RunOutcome {

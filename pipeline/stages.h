@@ -128,28 +128,22 @@ struct ItemBuffers {
 };
 using ItemBufferStore = tbb::enumerable_thread_specific<ItemBuffers>;
 
+class ProgressReporter;  // pipeline/progress.h
+
 struct ConvertStage {
   const RunContext* ctx;
   ItemBufferStore* buffers;
+  ProgressReporter* progress;  // credited as each item finishes
   OutcomePtr operator()(const ParsedPtr& parsed) const;
 };
 
-// Progress on stderr, when enabled: clips done, frames per second, ETA.
-struct Progress {
-  bool enabled = false;
-  int total = 0;
-  int done = 0;
-  std::int64_t frames = 0;
-  Clock::time_point start = Clock::now();
-  void update(std::int64_t clip_frames);
-};
-
-// Serial: the only node that touches the results, the progress line and the stop flag.
+// Serial: the only node that touches the results, the clip log and the stop flag.
 struct RecordStage {
   std::vector<OutcomePtr>* results;
-  Progress* progress;
+  ProgressReporter* progress;
   std::atomic<bool>* stop;
   bool fail_fast;
+  std::FILE* log_json = nullptr;  // --log-json: one JSON line per clip, or null
   void operator()(OutcomePtr outcome) const;
 };
 

@@ -76,3 +76,13 @@ if(nightly_python)
     endif()
   endforeach()
 endif()
+
+# Progress lines when stderr is not a terminal, --log-json, and Ctrl-C then the printed
+# resume command (tests/tools/progress_test.py).
+find_program(footfall_progress_python NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(footfall_progress_python)
+  add_test(NAME cli.run_progress_log_json_and_interrupt_resume
+           COMMAND ${footfall_progress_python} ${CMAKE_CURRENT_SOURCE_DIR}/progress_test.py $<TARGET_FILE:footfall>
+                   ${PROJECT_SOURCE_DIR} ${FOOTFALL_CLI_OUT}/progress)
+  set_tests_properties(cli.run_progress_log_json_and_interrupt_resume PROPERTIES TIMEOUT 600)
+endif()

@@ -1,6 +1,9 @@
 // footfall run CONFIG: convert a whole library as the config says (pipeline/run.h).
 #include <unistd.h>
 
+#include <atomic>
+#include <csignal>
+
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -32,7 +35,29 @@ struct RunArgs {
   bool print_config = false;
   std::string shard;    // I/N
   std::string balance;  // how clips are assigned to shards
+  std::string log_json;
+  double progress_every_s = 10.0;  // progress lines when stderr is not a terminal
 };
+
+// Ctrl-C: the first stops scheduling clips (those in flight finish, then the run says how
+// to resume); a second one ends the process at once.
+std::atomic<bool> g_interrupt{false};
+static_assert(std::atomic<bool>::is_always_lock_free);
+extern "C" void on_interrupt(int) {
+  g_interrupt.store(true);
+  std::signal(SIGINT, SIG_DFL);
+}
+
+// The command line that resumes this run: the same config, inputs and output, incremental.
+std::string resume_command(const RunArgs& args) {
+  std::string cmd = "footfall run " + args.config;
+  for (const std::string& in : args.inputs) cmd += " --input " + in;
+  if (!args.out.empty()) cmd += " --out " + args.out;
+  if (args.threads >= 0) cmd += " --threads " + std::to_string(args.threads);
+  if (!args.shard.empty()) cmd += " --shard " + args.shard;
+  if (!args.balance.empty()) cmd += " --balance " + args.balance;
+  return cmd + " --incremental";
+}
 
 // The --shard and --balance options, checked before anything else; false: a usage error,
 // printed.
@@ -84,13 +109,18 @@ int run_command(const RunArgs& args) {
   pipeline::RunRequest req;
   req.config = cfg;
   req.only = args.only;
-  req.progress = isatty(2) != 0;
+  req.progress = isatty(2) != 0 ? pipeline::ProgressMode::Terminal : pipeline::ProgressMode::Lines;
+  req.progress_interval_s = args.progress_every_s;
+  req.log_json = args.log_json;
+  req.interrupt = &g_interrupt;
+  std::signal(SIGINT, &on_interrupt);
   req.keep_stale = args.keep_stale;
   req.shard = shard;
   req.footfall_version = FOOTFALL_VERSION;
   req.config_arg = args.config;
   req.input_args = args.inputs;
   const pipeline::RunOutcome outcome = pipeline::run_pipeline(req);
+  std::signal(SIGINT, SIG_DFL);
   if (!outcome.config_errors.empty()) {
     std::cerr << pipeline::format_config_errors(args.config, outcome.config_errors);
     return 2;
@@ -105,6 +135,11 @@ int run_command(const RunArgs& args) {
                            s.corpus_files_written ? s.out_dir + "/manifest.json"
                                                   : s.out_dir + " (no earlier manifest.json and summary.csv there to "
                                                                 "merge --only into: corpus files not written)");
+  if (s.interrupted) {
+    std::cerr << "footfall run: interrupted; the clips that finished are kept and the corpus files are those of the "
+                 "last complete run. Resume with:\n  "
+              << resume_command(args) << "\n";
+  }
   return pipeline::run_exit_code(outcome);
 }
 
@@ -114,7 +149,8 @@ const Registrar kRun{
       auto args = std::make_shared<RunArgs>();
       sub.footer(
           "Exit codes: 0 every clip converted (or up to date); 1 some clips failed (listed with\n"
-          "file:line:col errors on stderr and in OUT/report.md); 2 config or usage error, nothing done.\n"
+          "file:line:col errors on stderr and in OUT/report.md); 2 config or usage error, nothing done;\n"
+          "130 interrupted (Ctrl-C: clips in flight finish; the run prints the --incremental command that resumes).\n"
           "Outputs (outputs.layout per-clip, the default): OUT/<clip id>/{motion.exr,trajectory.exr,stats.json}\n"
           "holding every target x method, and OUT/<clip id>/<target>/<method>/retargeted.bvh; per-item:\n"
           "OUT/<clip id>/<target>/<method>/{motion.exr,trajectory.exr,retargeted.bvh,stats.json}. Always\n"
@@ -142,6 +178,11 @@ const Registrar kRun{
                      "With --shard: how clips are assigned to shards: id (the default: by a hash of the clip id, so "
                      "adding clips moves no other) or frames (about equal frame counts, for a fixed corpus)");
       sub.add_flag("--print-config", args->print_config, "Print the effective config as YAML and exit");
+      sub.add_option("--log-json", args->log_json,
+                     "Write one JSON line per clip as it finishes (id, status, stage, frames, seconds, error)");
+      sub.add_option("--progress-every", args->progress_every_s,
+                     "Seconds between progress lines when stderr is not a terminal (default 10)")
+          ->check(CLI::Range(0.05, 86400.0));
       return [args] { return run_command(*args); };
     }};
 
