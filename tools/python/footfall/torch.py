@@ -252,10 +252,11 @@ class MotionDataset(torch.utils.data.Dataset):
             raise IndexError(f"window {index} of {len(self)}")
         i, start = self.windows[index]
         item = self.items[i]
-        data = self._load(i)
-        features, lengths, scale = data["features"], data["bone_lengths"], data["scale"]
         if self.augment is not None:
             features, lengths, scale = self.retargeted(i, self.body(index))
+        else:
+            data = self._load(i)
+            features, lengths, scale = data["features"], data["bone_lengths"], data["scale"]
         rows = features[start:start + self.window]
         if self.mean is not None:
             rows = (rows - self.mean) / self.std
