@@ -7,6 +7,7 @@ CTest sets PYTHONPATH to the build tree's package folder, FOOTFALL_SOURCE_DIR, F
 import json
 import os
 import pathlib
+import shutil
 import subprocess
 
 import pytest
@@ -19,6 +20,18 @@ FIXTURES = SOURCE_DIR / "tests" / "data"
 # Every bundled clip: BVH from three converters and one CMU ASF/AMC pair.
 CLIPS = sorted(DATA.glob("**/*.bvh")) + sorted(DATA.glob("**/*.amc"))
 WALK = DATA / "cmu-bvh" / "16_05.bvh"
+
+
+def run_two_clips(base, config_text, threads=2):
+    """Runs config_text (inputs.roots: [in]) from base/run.yaml over two bundled clips copied
+    into base/in, the walk (BVH) and 02_03.amc with its 02.asf; returns (config, manifest)."""
+    (base / "in").mkdir()
+    shutil.copy(WALK, base / "in")
+    for name in ("02.asf", "02_03.amc"):
+        shutil.copy(DATA / "cmu-asf-amc" / name, base / "in")
+    config = base / "run.yaml"
+    config.write_text(config_text)
+    return config, footfall.run(config, threads=threads)
 
 
 def binary_dir():

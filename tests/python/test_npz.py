@@ -7,13 +7,12 @@ and numpy's own forward kinematics of the archive's rotations and translations.
 """
 
 import json
-import shutil
 
 import numpy as np
 import pytest
 
 import footfall
-from conftest import DATA, WALK
+from conftest import run_two_clips
 
 CONFIG = """\
 version: 1
@@ -39,13 +38,7 @@ FIELDS = {"mocap_framerate", "joint_names", "parents", "offsets", "rotations", "
 @pytest.fixture(scope="module")
 def run(tmp_path_factory):
     base = tmp_path_factory.mktemp("npz")
-    (base / "in").mkdir()
-    shutil.copy(WALK, base / "in")
-    for name in ("02.asf", "02_03.amc"):
-        shutil.copy(DATA / "cmu-asf-amc" / name, base / "in")
-    config = base / "run.yaml"
-    config.write_text(CONFIG)
-    manifest = footfall.run(config, threads=2)
+    config, manifest = run_two_clips(base, CONFIG)
     return base, config, manifest
 
 

@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 
 import footfall
-from conftest import DATA, SOURCE_DIR, WALK
+from conftest import SOURCE_DIR, WALK, run_two_clips
 
 torch = pytest.importorskip("torch")
 from footfall.torch import MotionDataset, collate  # noqa: E402
@@ -41,13 +41,7 @@ outputs:
 @pytest.fixture(scope="module")
 def run(tmp_path_factory):
     base = tmp_path_factory.mktemp("torch")
-    (base / "in").mkdir()
-    shutil.copy(WALK, base / "in")
-    for name in ("02.asf", "02_03.amc"):
-        shutil.copy(DATA / "cmu-asf-amc" / name, base / "in")
-    config = base / "run.yaml"
-    config.write_text(CONFIG)
-    manifest = footfall.run(config, threads=2)
+    _, manifest = run_two_clips(base, CONFIG)
     assert manifest["counts"]["converted"] == 2
     return base / "out"
 
