@@ -149,9 +149,10 @@ retarget:
         segment_max: 1.2
         symmetric: true
   # Methods to run, each on every target: copy (rotations copied, root unchanged),
-  # root-scale (copy + root path scaled, Eq. 2), limb-vector (the paper's six steps).
+  # root-scale (copy + root path scaled, Eq. 2), limb-vector (the paper's six steps),
+  # contact-lock (limb-vector with the source's planted feet held still; docs/method.md).
   methods: [limb-vector]
-  # Step f (ground matching) variants for limb-vector: paper (Eq. 6 literally: minimum
+  # Step f (ground matching) variants for limb-vector and contact-lock: paper (Eq. 6 literally: minimum
   # toe-point heights over the clip) and/or robust (insensitive to a single glitch
   # frame). Methods without step f run once whatever this lists.
   ground_match: [robust]

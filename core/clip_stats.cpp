@@ -1,6 +1,8 @@
 #include "core/clip_stats.h"
 
+#include <algorithm>
 #include <utility>
+#include <vector>
 
 namespace footfall::core {
 
@@ -26,6 +28,26 @@ MetricsSummary summarise_metrics(const ClipMetrics& m) {
   return s;
 }
 
+LockSummary summarise_lock(const RetargetResult& result) {
+  LockSummary s;
+  s.released_frames = result.lock_released_frames;
+  std::vector<double> turns;
+  for (const auto& frame : result.legs) {
+    for (const LegFrameState& leg : frame) {
+      s.released_leg_frames += leg.lock_released ? 1 : 0;
+      if (!(leg.lock_weight > 0.0)) continue;
+      ++s.leg_frames;
+      s.held_leg_frames += leg.lock_weight == 1.0 ? 1 : 0;
+      turns.push_back(leg.lock_turn_deg);
+    }
+  }
+  if (!turns.empty()) {
+    s.max_turn_deg = *std::max_element(turns.begin(), turns.end());
+    s.p99_turn_deg = percentile_in_place(&turns, 99.0);
+  }
+  return s;
+}
+
 RetargetStats summarise_retarget(StatsSubject subject, const RetargetOptions& options, const Skeleton& source,
                                  const LegChains& legs, const RetargetResult& result,
                                  const ClipMetrics& source_metrics, const ClipMetrics& metrics,
@@ -33,7 +55,8 @@ RetargetStats summarise_retarget(StatsSubject subject, const RetargetOptions& op
   RetargetStats s;
   s.subject = std::move(subject);
   s.method = options.method;
-  if (options.method == RetargetMethod::LimbVector) s.ground_match = options.ground_match;
+  if (solves_legs(options.method)) s.ground_match = options.ground_match;
+  if (options.method == RetargetMethod::ContactLock) s.lock = summarise_lock(result);
   s.ground_height_m = options.ground_height_m;
   s.scale = result.scale;
   s.ground_delta_m = result.ground_delta_m;

@@ -43,10 +43,23 @@ struct StatsSubject {
   std::string target_spec;   // how the target was given or resolved ("preset uniform-80: ...")
 };
 
+// What ContactLock's locks did over a clip (RetargetResult::legs): the lock's cost against
+// limb-vector. Turn: the angle between a leg vector (hip -> ankle) and limb-vector's.
+struct LockSummary {
+  int leg_frames = 0;           // leg-frames with a lock (weight above 0)
+  int held_leg_frames = 0;      // of those, fully held (weight 1)
+  int released_frames = 0;      // frames with at least one lock released (foot out of reach)
+  int released_leg_frames = 0;
+  double max_turn_deg = 0.0;    // over the leg-frames with a lock; 0 elsewhere by construction
+  double p99_turn_deg = 0.0;    // 99th percentile over those leg-frames (linear interpolation)
+};
+
+LockSummary summarise_lock(const RetargetResult& result);
+
 struct RetargetStats {
   StatsSubject subject;
   RetargetMethod method = RetargetMethod::LimbVector;
-  std::optional<GroundMatch> ground_match;  // step f's rule: limb-vector only, unset otherwise
+  std::optional<GroundMatch> ground_match;  // step f's rule: methods that solve the legs, unset otherwise
   double ground_height_m = 0.0;  // the plane retargeting and metrics scaled about
   double scale = 1.0;            // Eq. 1: target leg length / source leg length
   double ground_delta_m = 0.0;   // Eq. 6 delta added to the root height (limb-vector only)
@@ -56,10 +69,11 @@ struct RetargetStats {
   MetricsSummary source;         // the source on its own, against its floor
   MetricsSummary retarget;       // the result against the scaled source
   InvariantSummary invariants;
+  std::optional<LockSummary> lock;  // ContactLock only
 };
 
 // The record of one retargeting. subject names it. options: those the result was made
-// with (method, ground match for limb-vector, ground height). source and legs: the source skeleton and its leg chains (result.skeleton has
+// with (method, ground match for the methods that solve the legs, ground height). source and legs: the source skeleton and its leg chains (result.skeleton has
 // its topology). source_metrics: the source on its own; metrics: the result against the
 // scaled source; invariants: measure_invariants(...).summary of the result.
 RetargetStats summarise_retarget(StatsSubject subject, const RetargetOptions& options, const Skeleton& source,

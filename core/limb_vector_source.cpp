@@ -20,6 +20,7 @@ void prepare_limb_vector_source(const Clip& source, const LegChains& legs, LimbV
   const int frames = m.num_frames;
   LimbVectorSource& src = *out;
   src.num_frames = frames;
+  src.has_contact_phases = false;
   src.root_carriers = find_root_carriers(s, m);
   src.leg_vector_m.resize(static_cast<size_t>(frames));
   src.ankle_global.resize(static_cast<size_t>(frames));
@@ -53,6 +54,7 @@ void prepare_from_globals(const Clip& source, Pos pos, Rot rot, LimbVectorSource
   const int frames = m.num_frames;
   LimbVectorSource& src = *out;
   src.num_frames = frames;
+  src.has_contact_phases = false;
   src.root_carriers = find_root_carriers(source.skeleton, m);
   src.leg_vector_m.resize(static_cast<size_t>(frames));
   src.ankle_global.resize(static_cast<size_t>(frames));
@@ -78,7 +80,7 @@ std::array<int, 6> source_points(const LegChains& legs) {
 std::vector<int> limb_vector_source_joints(const LegChains& legs) {
   const std::array<int, 6> points = source_points(legs);
   std::vector<int> out;
-  for (int j : points) {
+  for (int j : {points[0], points[1], points[2], points[3], points[4], points[5], legs.left().knee, legs.right().knee}) {
     if (std::find(out.begin(), out.end(), j) == out.end()) out.push_back(j);
   }
   return out;

@@ -114,18 +114,55 @@ struct PhysDiffSums {
   double penetrate_m = 0.0;
   double float_m = 0.0;
   double skate_m = 0.0;
+  double skate_leg_scaled_m = 0.0;  // Skate with the tolerance times the judgement's scale
+  double skate_planted_m = 0.0;     // that Skate over points the source has in contact
 };
 
-PublishedMeasures published_measures(const Judgement& j, double frame_time_s, const MetricThresholds& t,
-                                     const PhysDiffSums& sums, MetricsScratch* scratch) {
-  PublishedMeasures out;
+// GMD foot-skating ratio on the toe joint (SMPL's "foot" joint), or the ankle, with height
+// and speed thresholds height_m and speed_m_s. Precondition: at least two frames.
+double foot_skating_ratio(const Judgement& j, double frame_time_s, double window_s, double height_m,
+                          double speed_m_s, MetricsScratch* scratch) {
   const ClipTracks& poses = j.judged;
-  const int n = poses.num_frames;
-  if (n == 0) return out;
+  const int pairs = poses.num_frames - 1;
   auto height = [&](int f, int foot, int p) {
     return poses.foot[static_cast<size_t>(foot)][static_cast<size_t>(p)].at(f).y() -
            j.level_m[static_cast<size_t>(foot)][static_cast<size_t>(p)];
   };
+  const int window = std::max(1, static_cast<int>(std::lround(window_s / frame_time_s)));
+  std::vector<double>& speed = scratch->speed_m_s;
+  std::vector<std::uint8_t>& skating = scratch->skating;
+  speed.resize(static_cast<size_t>(pairs));
+  skating.assign(static_cast<size_t>(pairs), 0);
+  for (int foot = 0; foot < kNumFeet; ++foot) {
+    const auto& fj = poses.foot[static_cast<size_t>(foot)];
+    const int p = fj[1].valid() ? 1 : 0;
+    const Track& joint = fj[static_cast<size_t>(p)];
+    if (!joint.valid()) continue;
+    for (int i = 0; i < pairs; ++i) {
+      speed[static_cast<size_t>(i)] = horizontal_norm(joint.at(i + 1) - joint.at(i)) / frame_time_s;
+    }
+    for (int i = 0; i < pairs; ++i) {
+      if (height(i, foot, p) >= height_m || height(i + 1, foot, p) >= height_m) continue;
+      if (speed[static_cast<size_t>(i)] <= speed_m_s) continue;
+      // Centred moving average, like scipy's uniform_filter1d (shortened at the ends).
+      const int lo = std::max(0, i - window / 2);
+      const int hi = std::min(pairs - 1, i + (window - 1) / 2);
+      double avg = 0.0;
+      for (int k = lo; k <= hi; ++k) avg += speed[static_cast<size_t>(k)];
+      avg /= (hi - lo + 1);
+      if (avg > speed_m_s) skating[static_cast<size_t>(i)] = 1;
+    }
+  }
+  int skating_pairs = 0;
+  for (std::uint8_t s : skating) skating_pairs += s;
+  return static_cast<double>(skating_pairs) / pairs;
+}
+
+PublishedMeasures published_measures(const Judgement& j, double frame_time_s, const MetricThresholds& t,
+                                     const PhysDiffSums& sums, MetricsScratch* scratch) {
+  PublishedMeasures out;
+  const int n = j.judged.num_frames;
+  if (n == 0) return out;
 
   // PhysDiff Penetrate / Float: the lowest foot point of each frame (UHC's implementation:
   // a 5 mm tolerance, mean over all frames including zeros).
@@ -137,36 +174,14 @@ PublishedMeasures published_measures(const Judgement& j, double frame_time_s, co
     // PhysDiff Skate: foot points on the ground (within the tolerance) in two adjacent
     // frames; mean horizontal displacement of those points, zero for pairs without any.
     out.skate_mm = 1000.0 * sums.skate_m / pairs;
-
-    // GMD foot-skating ratio on the toe joint (SMPL's "foot" joint), or the ankle.
-    const int window = std::max(1, static_cast<int>(std::lround(t.skating_window_s / frame_time_s)));
-    std::vector<double>& speed = scratch->speed_m_s;
-    std::vector<std::uint8_t>& skating = scratch->skating;
-    speed.resize(static_cast<size_t>(pairs));
-    skating.assign(static_cast<size_t>(pairs), 0);
-    for (int foot = 0; foot < kNumFeet; ++foot) {
-      const auto& fj = poses.foot[static_cast<size_t>(foot)];
-      const int p = fj[1].valid() ? 1 : 0;
-      const Track& joint = fj[static_cast<size_t>(p)];
-      if (!joint.valid()) continue;
-      for (int i = 0; i < pairs; ++i) {
-        speed[static_cast<size_t>(i)] = horizontal_norm(joint.at(i + 1) - joint.at(i)) / frame_time_s;
-      }
-      for (int i = 0; i < pairs; ++i) {
-        if (height(i, foot, p) >= t.skating_height_m || height(i + 1, foot, p) >= t.skating_height_m) continue;
-        if (speed[static_cast<size_t>(i)] <= t.skating_speed_m_s) continue;
-        // Centred moving average, like scipy's uniform_filter1d (shortened at the ends).
-        const int lo = std::max(0, i - window / 2);
-        const int hi = std::min(pairs - 1, i + (window - 1) / 2);
-        double avg = 0.0;
-        for (int k = lo; k <= hi; ++k) avg += speed[static_cast<size_t>(k)];
-        avg /= (hi - lo + 1);
-        if (avg > t.skating_speed_m_s) skating[static_cast<size_t>(i)] = 1;
-      }
-    }
-    int skating_pairs = 0;
-    for (std::uint8_t s : skating) skating_pairs += s;
-    out.foot_skating_ratio = static_cast<double>(skating_pairs) / pairs;
+    out.skate_leg_scaled_mm = 1000.0 * sums.skate_leg_scaled_m / pairs;
+    out.skate_planted_leg_scaled_mm = 1000.0 * sums.skate_planted_m / pairs;
+    out.foot_skating_ratio =
+        foot_skating_ratio(j, frame_time_s, t.skating_window_s, t.skating_height_m, t.skating_speed_m_s, scratch);
+    out.foot_skating_ratio_leg_scaled =
+        j.scale == 1.0 ? out.foot_skating_ratio
+                       : foot_skating_ratio(j, frame_time_s, t.skating_window_s, j.scale * t.skating_height_m,
+                                            j.scale * t.skating_speed_m_s, scratch);
   }
   out.phys_err_mm = out.penetrate_mm + out.float_mm + out.skate_mm;
   return out;
@@ -205,6 +220,7 @@ void measure(const Judgement& j, double frame_time_s, const MetricThresholds& t,
   int n_pen = 0, n_flo = 0, n_sli = 0, n_dri = 0, n_dis = 0;
   PhysDiffSums physdiff;
   const double tol = t.physdiff_tolerance_m;
+  const double tol_leg = s * t.physdiff_tolerance_m;
   for (int f = 0; f < n; ++f) {
     FrameQuantities& q = m.quantities[static_cast<size_t>(f)];
     FrameFlags& flags = m.flags[static_cast<size_t>(f)];
@@ -212,6 +228,10 @@ void measure(const Judgement& j, double frame_time_s, const MetricThresholds& t,
     double lowest = std::numeric_limits<double>::infinity();  // PhysDiff: lowest foot point
     double skate_sum = 0.0;  // PhysDiff Skate of the pair (f - 1, f)
     int skate_count = 0;
+    double skate_leg_sum = 0.0;  // the same with the leg-scaled tolerance
+    int skate_leg_count = 0;
+    double skate_planted_sum = 0.0;  // and of those, over points in contact in both frames
+    int skate_planted_count = 0;
     for (int foot = 0; foot < kNumFeet; ++foot) {
       const size_t fi = static_cast<size_t>(foot);
       double foot_float = std::numeric_limits<double>::infinity();
@@ -223,9 +243,23 @@ void measure(const Judgement& j, double frame_time_s, const MetricThresholds& t,
         const double y = joint.at(f).y();
         const double level = j.level_m[fi][pi];
         lowest = std::min(lowest, y - level);
-        if (f > 0 && !(joint.at(f - 1).y() - level > tol || y - level > tol)) {
-          skate_sum += horizontal_norm(joint.at(f) - joint.at(f - 1));
-          ++skate_count;
+        if (f > 0) {
+          const double lift = std::max(joint.at(f - 1).y(), y) - level;
+          if (!(lift > tol) || !(lift > tol_leg)) {
+            const double step = horizontal_norm(joint.at(f) - joint.at(f - 1));
+            if (!(lift > tol)) {
+              skate_sum += step;
+              ++skate_count;
+            }
+            if (!(lift > tol_leg)) {
+              skate_leg_sum += step;
+              ++skate_leg_count;
+              if (contacts.point(f - 1, foot, p) && contacts.point(f, foot, p)) {
+                skate_planted_sum += step;
+                ++skate_planted_count;
+              }
+            }
+          }
         }
         // Expected height this frame: the target's contact level plus the source's lift above
         // its own contact level, scaled; for a source on its own, the contact level.
@@ -247,6 +281,8 @@ void measure(const Judgement& j, double frame_time_s, const MetricThresholds& t,
       if (lowest > tol) physdiff.float_m += lowest;
     }
     if (skate_count > 0) physdiff.skate_m += skate_sum / skate_count;
+    if (skate_leg_count > 0) physdiff.skate_leg_scaled_m += skate_leg_sum / skate_leg_count;
+    if (skate_planted_count > 0) physdiff.skate_planted_m += skate_planted_sum / skate_planted_count;
     if (j.against_source) {
       const Eigen::Vector3d moved = dst.pelvis.at(f) - dst.pelvis.at(0);
       const Eigen::Vector3d expected = s * (src.pelvis.at(f) - src.pelvis.at(0));

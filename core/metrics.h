@@ -72,6 +72,20 @@ struct PublishedMeasures {
   double float_mm = 0.0;
   double skate_mm = 0.0;
   double phys_err_mm = 0.0;
+  // The foot-skating ratio and Skate again, with their length thresholds (skating height,
+  // skating speed, the PhysDiff tolerance) scaled to the body's leg length: multiplied by
+  // `scale`, the judged body's leg length over the source's (1 for a source). A uniformly
+  // scaled copy of a clip then has the clip's ratio and `scale` times its Skate, so the
+  // values compare across bodies; the published thresholds, made for adult bodies, count a
+  // small body's skating less.
+  double foot_skating_ratio_leg_scaled = 0.0;
+  double skate_leg_scaled_mm = 0.0;
+  // That Skate over planted points only: a foot point counts in a pair of frames when it is
+  // within the (leg-scaled) tolerance and the source has it in contact in both frames
+  // (FootContacts). What Skate counts beyond it is points near the ground but moving too
+  // fast for the contact rule (heel strike, toe-off), which a lock of the planted feet
+  // leaves alone.
+  double skate_planted_leg_scaled_mm = 0.0;
 };
 
 struct ClipMetrics {

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <string>
 
+#include "core/floor.h"
 #include "core/leg_ik.h"
 #include "core/retarget_detail.h"
 
@@ -109,44 +110,6 @@ void scale_root_translation(const Skeleton& skeleton, std::span<const int> carri
 }
 
 namespace {
-
-// Hinge hint per leg, in the hip joint's frame: the source's mean thigh x shin, weighted
-// by how much the knee bends. Used only where a copied leg is straight.
-std::array<Eigen::Vector3d, 2> hinge_hints_local(const Motion& source, const LegChains& legs) {
-  // One pass over the frames for both legs (each side's sum still adds its frames in order).
-  std::array<Eigen::Vector3d, 2> hinge_local{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
-  for (int f = 0; f < source.num_frames; ++f) {
-    for (size_t side = 0; side < 2; ++side) {
-      const LegChain& leg = legs.legs[side];
-      const Eigen::Vector3d& thigh = source.translation(f, leg.knee);
-      const Eigen::Vector3d shin = source.rotation(f, leg.knee) * source.translation(f, leg.ankle);
-      hinge_local[side] += thigh.cross(shin);
-    }
-  }
-  return hinge_local;
-}
-
-// hinge_hints_local of a source, computed on first use. Only a leg that the copy leaves
-// straight reads its hint (solve_leg_ik asks for it only then), which real clips almost
-// never have, while the sum is a pass over the whole source motion: beyond cache, scattered
-// lines of every frame. One per call (not shared between threads).
-class HingeHints {
- public:
-  HingeHints(const Motion& source, const LegChains& legs) : source_(source), legs_(legs) {}
-  const Eigen::Vector3d& operator[](size_t side) {
-    if (!ready_) {
-      value_ = hinge_hints_local(source_, legs_);
-      ready_ = true;
-    }
-    return value_[side];
-  }
-
- private:
-  const Motion& source_;
-  const LegChains& legs_;
-  bool ready_ = false;
-  std::array<Eigen::Vector3d, 2> value_{};
-};
 
 // Step d for one leg in one frame. leg_vector_src: the source's ankle - hip (world);
 // tgt_pos / tgt_rot the target's globals (after steps a and c) from partial_fk over a
@@ -444,9 +407,14 @@ Status retarget_into(const Clip& source, const LegChains& legs, const Skeleton& 
     return make_error(ErrorCode::InvalidArgument, source.info.source_path, 0, 0,
                       "retarget options: the ground height must be finite and the percentile within [0, 1]");
   }
+  if (options.lock_blend_frames < 0 || options.lock_blend_frames > kMaxLockBlendFrames) {
+    return make_error(ErrorCode::InvalidArgument, source.info.source_path, 0, 0,
+                      "retarget options: the lock blend must be 0 to " + std::to_string(kMaxLockBlendFrames) +
+                          " frames, got " + std::to_string(options.lock_blend_frames));
+  }
   RetargetScratch local_scratch;
   if (scratch == nullptr) scratch = &local_scratch;
-  const bool limb_vector = options.method == RetargetMethod::LimbVector;
+  const bool limb_vector = solves_legs(options.method);
   if (prepared == nullptr && limb_vector) {
     prepare_limb_vector_source(source, legs, &scratch->source);
     prepared = &scratch->source;
@@ -458,6 +426,7 @@ Status retarget_into(const Clip& source, const LegChains& legs, const Skeleton& 
   r.scale = compute_scale(src_skel, target, legs);
   r.ground_delta_m = 0.0;
   r.unreachable_frames = 0;
+  r.lock_released_frames = 0;
   if (prepared != nullptr) {
     r.root_carriers = prepared->root_carriers;
   } else {
@@ -483,6 +452,18 @@ Status retarget_into(const Clip& source, const LegChains& legs, const Skeleton& 
     HingeHints hinge(source.motion, legs);
     r.ground_delta_m = limb_vector_pass(target, legs, r.scale, options, *prepared, &hinge, &copier, copied, &scaler,
                                         &r.motion, &r.legs, scratch, pose_closure, tracks);  // a, c, d-f
+    if (options.method == RetargetMethod::ContactLock) {
+      const std::array<FootPhases, 2>* phases = &prepared->contact_phases;
+      if (!prepared->has_contact_phases) {
+        // The contacts the metrics find by default (pipeline::load_clip's floor estimate).
+        const GlobalPoses poses = forward_kinematics(src_skel, source.motion);
+        const double floor_m = estimate_floor(src_skel, poses, legs).height_m;
+        scratch->phases = contact_phases(detect_contacts(poses, source.motion.frame_time_s, legs, floor_m));
+        phases = &scratch->phases;
+      }
+      r.lock_released_frames = contact_lock_pass(target, legs, *phases, options.lock_blend_frames, &hinge, &r.motion,
+                                                 &r.legs, &scratch->lock, pose_closure, tracks);
+    }
   } else {
     r.legs.assign(static_cast<size_t>(source.motion.num_frames), {});
     if (tracks != nullptr) forward_kinematics_tracks(target, r.motion, tracked_joints, tracks);

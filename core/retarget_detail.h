@@ -87,6 +87,54 @@ inline double quantile(std::span<const double> values, double p, std::vector<dou
 }
 
 
+// Hinge hint per leg, in the hip joint's frame: the source's mean thigh x shin, weighted
+// by how much the knee bends. Used only where a copied leg is straight.
+inline std::array<Eigen::Vector3d, 2> hinge_hints_local(const Motion& source, const LegChains& legs) {
+  // One pass over the frames for both legs (each side's sum still adds its frames in order).
+  std::array<Eigen::Vector3d, 2> hinge_local{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  for (int f = 0; f < source.num_frames; ++f) {
+    for (size_t side = 0; side < 2; ++side) {
+      const LegChain& leg = legs.legs[side];
+      const Eigen::Vector3d& thigh = source.translation(f, leg.knee);
+      const Eigen::Vector3d shin = source.rotation(f, leg.knee) * source.translation(f, leg.ankle);
+      hinge_local[side] += thigh.cross(shin);
+    }
+  }
+  return hinge_local;
+}
+
+// hinge_hints_local of a source, computed on first use. Only a leg that the copy leaves
+// straight reads its hint (solve_leg_ik asks for it only then), which real clips almost
+// never have, while the sum is a pass over the whole source motion: beyond cache, scattered
+// lines of every frame. One per call (not shared between threads).
+class HingeHints {
+ public:
+  HingeHints(const Motion& source, const LegChains& legs) : source_(source), legs_(legs) {}
+  const Eigen::Vector3d& operator[](size_t side) {
+    if (!ready_) {
+      value_ = hinge_hints_local(source_, legs_);
+      ready_ = true;
+    }
+    return value_[side];
+  }
+
+ private:
+  const Motion& source_;
+  const LegChains& legs_;
+  bool ready_ = false;
+  std::array<Eigen::Vector3d, 2> value_{};
+};
+
+// ContactLock's pass over a limb-vector result in *motion (core/contact_lock.cpp; retarget.h,
+// "contact-lock"): moves the legs in the frames of `phases`, sets the lock fields of
+// *states, and, with tracks (their joints set, pose_closure their ascending ancestor
+// closure), recomputes the tracks of the frames it changed. lock: scratch. Returns the frames
+// with at least one released lock.
+int contact_lock_pass(const Skeleton& target, const LegChains& legs, const std::array<FootPhases, 2>& phases,
+                      int blend_frames, HingeHints* hinge, Motion* motion,
+                      std::vector<std::array<LegFrameState, 2>>* states, std::vector<std::array<LockFrame, 2>>* lock,
+                      const std::vector<int>& pose_closure, JointTracks* tracks);
+
 // Step a in frame blocks: begin() sizes *motion (reusing its storage) and fixes the offset
 // change per joint; frames(f0, f1) copies frames [f0, f1). begin() then frames(0, n) is
 // copy_rotations.

@@ -4,7 +4,9 @@
 #include <cassert>
 #include <cmath>
 
+#include "core/contacts.h"
 #include "core/kinematics.h"
+#include "core/rotation.h"
 
 namespace footfall::core {
 namespace {
@@ -14,6 +16,36 @@ constexpr double kTinyLength_m = 1e-12;
 // Angle between two vectors, accurate near 0 and 180 degrees (atan2 form).
 double angle_deg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   return rad_to_deg(std::atan2(a.cross(b).norm(), a.dot(b)));
+}
+
+// Rotation vector (axis * angle, radians) of a unit quaternion, the shorter way round.
+Eigen::Vector3d rotation_vector(Eigen::Quaterniond q) {
+  if (q.w() < 0.0) q.coeffs() = -q.coeffs();
+  const double s = q.vec().norm();
+  if (s < 1e-300) return 2.0 * q.vec();
+  return (2.0 * std::atan2(s, q.w()) / s) * q.vec();
+}
+
+// Peak and 99th percentile of the knees' angular acceleration (InvariantSummary), from the
+// knee's rotation relative to its parent, the hip joint: local(f, side). samples: scratch.
+template <typename Local>
+std::array<double, 2> knee_acceleration_deg_s2(int frames, double frame_time_s, Local local,
+                                               std::vector<double>* samples) {
+  samples->clear();
+  if (frames < 3 || !(frame_time_s > 0.0)) return {0.0, 0.0};
+  for (size_t side = 0; side < 2; ++side) {
+    Eigen::Quaterniond prev = local(0, side), cur = local(1, side);
+    Eigen::Vector3d w_prev = rotation_vector(cur * prev.conjugate());
+    for (int f = 1; f + 1 < frames; ++f) {
+      const Eigen::Quaterniond next = local(f + 1, side);
+      const Eigen::Vector3d w_next = rotation_vector(next * cur.conjugate());
+      samples->push_back(rad_to_deg((w_next - w_prev).norm()) / (frame_time_s * frame_time_s));
+      w_prev = w_next;
+      cur = next;
+    }
+  }
+  const double peak = *std::max_element(samples->begin(), samples->end());
+  return {peak, percentile_in_place(samples, 99.0)};
 }
 
 // The measurement over globals the caller has: pos(f, j) / rot(f, j) give joint j's
@@ -74,6 +106,26 @@ void measure(const LegChains& legs, const RetargetResult& result, int frames, do
     s.mean_direction_error_deg = sum_dir / reachable_count;
     s.mean_foot_orientation_error_deg = sum_foot / reachable_count;
   }
+  std::vector<double> samples;
+  const double dt = result.motion.frame_time_s;
+  const std::array<double, 2> src_knee = knee_acceleration_deg_s2(
+      frames, dt,
+      [&](int f, size_t side) {
+        const LegChain& leg = legs.legs[side];
+        return Eigen::Quaterniond(src_rot(f, leg.hip).conjugate() * src_rot(f, leg.knee));
+      },
+      &samples);
+  const std::array<double, 2> tgt_knee = knee_acceleration_deg_s2(
+      frames, dt,
+      [&](int f, size_t side) {
+        const LegChain& leg = legs.legs[side];
+        return Eigen::Quaterniond(tgt_rot(f, leg.hip).conjugate() * tgt_rot(f, leg.knee));
+      },
+      &samples);
+  s.source_knee_peak_acceleration_deg_s2 = src_knee[0];
+  s.source_knee_p99_acceleration_deg_s2 = src_knee[1];
+  s.target_knee_peak_acceleration_deg_s2 = tgt_knee[0];
+  s.target_knee_p99_acceleration_deg_s2 = tgt_knee[1];
 }
 
 }  // namespace
@@ -97,14 +149,15 @@ void measure_invariants_into(const JointTracks& source, const JointTracks& targe
                              const RetargetResult& result, double ground_height_m, RetargetInvariants* out) {
   assert(source.num_frames == target.num_frames);
   // Slot lookup per joint, once: the tracks' slot order is theirs.
-  const int n = 1 + std::max({legs.left().hip, legs.left().ankle, legs.left().toe_tip, legs.right().hip,
-                              legs.right().ankle, legs.right().toe_tip});
+  const int n = 1 + std::max({legs.left().hip, legs.left().knee, legs.left().ankle, legs.left().toe_tip,
+                              legs.right().hip, legs.right().knee, legs.right().ankle, legs.right().toe_tip});
   std::vector<int> src_slot(static_cast<size_t>(n), -1), tgt_slot(static_cast<size_t>(n), -1);
   for (int j = 0; j < n; ++j) {
     src_slot[static_cast<size_t>(j)] = source.slot(j);
     tgt_slot[static_cast<size_t>(j)] = target.slot(j);
   }
-  for (int j : {legs.left().hip, legs.left().ankle, legs.right().hip, legs.right().ankle}) {
+  for (int j : {legs.left().hip, legs.left().knee, legs.left().ankle, legs.right().hip, legs.right().knee,
+                legs.right().ankle}) {
     assert(src_slot[static_cast<size_t>(j)] >= 0 && tgt_slot[static_cast<size_t>(j)] >= 0);
     (void)j;
   }

@@ -3,8 +3,10 @@
 // From the source clip and a RetargetResult, per frame and leg: how far the target's leg
 // vector (hip -> ankle, world space) turned away from the source's, the ratio of their
 // lengths (the method keeps it equal to `scale`), and how far the foot's (ankle joint's)
-// global orientation moved. Plus summaries over the clip. These are checks of the method,
-// not distortion metrics (core/metrics.h measures floating, sliding and so on).
+// global orientation moved. Plus summaries over the clip, and the knees' angular
+// acceleration beside the source's. These are checks of the method, not distortion metrics
+// (core/metrics.h measures floating, sliding and so on). ContactLock departs from the
+// limb-vector invariants on purpose while a foot is locked (docs/method.md).
 #pragma once
 
 #include <array>
@@ -39,6 +41,15 @@ struct InvariantSummary {
   // Eq. 6: lowest toe-tip height above the ground over the clip, source and target.
   double source_min_toe_height_m = 0.0;
   double target_min_toe_height_m = 0.0;
+  // Knee angular acceleration, degrees per second squared, over every frame with both
+  // neighbours and both legs: the peak and the 99th percentile, source and target. The knee's
+  // rotation relative to its thigh (hip global^-1 * knee global), its change from frame to
+  // frame as a rotation vector in the thigh's frame (over the frame time: the angular
+  // velocity), and the change of that over the frame time. A pop in the knee shows here.
+  double source_knee_peak_acceleration_deg_s2 = 0.0;
+  double source_knee_p99_acceleration_deg_s2 = 0.0;
+  double target_knee_peak_acceleration_deg_s2 = 0.0;
+  double target_knee_p99_acceleration_deg_s2 = 0.0;
 };
 
 struct RetargetInvariants {
@@ -56,7 +67,7 @@ RetargetInvariants measure_invariants(const Clip& source, const LegChains& legs,
                                       double ground_height_m = 0.0);
 
 // The same from packed tracks (core/kinematics.h) of the source and of the result, each
-// holding at least limb_vector_source_joints(legs) (asserted): hips, ankles and toe points.
+// holding at least limb_vector_source_joints(legs) (asserted): hips, knees, ankles and toe points.
 // The same values bit for bit, with no forward kinematics of whole skeletons: the pipeline
 // has these tracks from the retargeting (retarget_into) and from the source once per clip.
 // *out's storage is reused.

@@ -96,6 +96,7 @@ void parse(const RunContext* ctx, ParsedClip& p) {
   p.tracked_joints = core::track_joints(p.tracked_joints, lc.clip.skeleton.num_joints());
   core::gather_tracks(lc.poses, p.tracked_joints, &p.source_tracks);
   core::prepare_limb_vector_source(lc.clip, lc.legs, p.source_tracks, &p.limb_source);
+  core::set_contact_phases(p.source_metrics.contacts, &p.limb_source);  // contact-lock's phases
   job.times.source_metrics_s += seconds_since(t0);
   job.frames = lc.clip.motion.num_frames;
 }

@@ -103,7 +103,7 @@ std::vector<ResolvedTarget> resolve_targets(const RunConfig& cfg, std::vector<Co
 std::vector<Variant> resolve_variants(const RetargetConfig& r) {
   std::vector<Variant> out;
   for (core::RetargetMethod m : r.methods) {
-    if (m == core::RetargetMethod::LimbVector) {
+    if (core::solves_legs(m)) {
       for (core::GroundMatch g : r.ground_match) {
         out.push_back({m, g, core::method_label(m, g)});
       }

@@ -115,7 +115,7 @@ bool parse_method_label(const std::string& label, core::RetargetStats* r) {
     r->method = m.value;
     r->ground_match.reset();
     if (core::method_label(*r) == label) return true;
-    if (m.value != core::RetargetMethod::LimbVector) continue;  // only limb-vector has step f
+    if (!core::solves_legs(m.value)) continue;  // only the methods that solve the legs have step f
     for (const auto& gm : core::kGroundMatchNames) {
       r->ground_match = gm.value;
       if (core::method_label(*r) == label) return true;

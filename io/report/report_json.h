@@ -287,6 +287,9 @@ void visit_metrics(V& v, S& m) {
     w.field("float_mm", m.published.float_mm);
     w.field("skate_mm", m.published.skate_mm);
     w.field("phys_err_mm", m.published.phys_err_mm);
+    w.field("foot_skating_ratio_leg_scaled", m.published.foot_skating_ratio_leg_scaled);
+    w.field("skate_leg_scaled_mm", m.published.skate_leg_scaled_mm);
+    w.field("skate_planted_leg_scaled_mm", m.published.skate_planted_leg_scaled_mm);
   });
   v.nullable("root_path_ratio", m.root_path_ratio);
   v.nullable("foot_path_ratio", m.foot_path_ratio);
@@ -309,6 +312,20 @@ void visit_invariants(V& v, S& s) {
   v.field("mean_foot_orientation_error_deg", s.mean_foot_orientation_error_deg);
   v.field("source_min_toe_height_m", s.source_min_toe_height_m);
   v.field("target_min_toe_height_m", s.target_min_toe_height_m);
+  v.field("source_knee_peak_acceleration_deg_s2", s.source_knee_peak_acceleration_deg_s2);
+  v.field("source_knee_p99_acceleration_deg_s2", s.source_knee_p99_acceleration_deg_s2);
+  v.field("target_knee_peak_acceleration_deg_s2", s.target_knee_peak_acceleration_deg_s2);
+  v.field("target_knee_p99_acceleration_deg_s2", s.target_knee_p99_acceleration_deg_s2);
+}
+
+template <class V, class S>
+void visit_lock(V& v, S& s) {
+  v.field("leg_frames", s.leg_frames);
+  v.field("held_leg_frames", s.held_leg_frames);
+  v.field("released_frames", s.released_frames);
+  v.field("released_leg_frames", s.released_leg_frames);
+  v.field("max_turn_deg", s.max_turn_deg);
+  v.field("p99_turn_deg", s.p99_turn_deg);
 }
 
 // The record without its schema_version (a stats.json document starts with it; the rows of
@@ -333,6 +350,7 @@ void visit_stats(V& v, S& s) {
   v.object("source", [&](V& w) { visit_metrics(w, s.source); });
   v.object("retarget", [&](V& w) { visit_metrics(w, s.retarget); });
   v.object("invariants", [&](V& w) { visit_invariants(w, s.invariants); });
+  v.optional_object("lock", s.lock, [](V& w, auto& l) { visit_lock(w, l); });
 }
 
 // Reads and checks the document's schema_version (kSchemaVersion; throws SchemaError).

@@ -16,7 +16,7 @@ namespace footfall::io {
 // The `schema_version` of every JSON document io/report writes (stats.json, clip.json,
 // manifest.json, `footfall stats --json`). Raised when a key is added, removed, renamed
 // or changes meaning; readers accept only this version.
-inline constexpr int kSchemaVersion = 1;
+inline constexpr int kSchemaVersion = 2;
 
 // The stats.json document: one JSON object, keys sorted, one-space indent, "\n" at the end.
 // Numbers print so that they read back to the same double; unset path ratios and an empty
@@ -30,7 +30,7 @@ core::Result<core::RetargetStats> parse_stats_json(std::string_view text, const 
 
 // The per-clip stats.json of `footfall run`'s per-clip layout (OUT/<id>/stats.json): every
 // target x method of one clip, {"records": [<stats record without schema_version>, ...],
-// "schema_version": 1}, records in the run's target x method order.
+// "schema_version": 2}, records in the run's target x method order.
 std::string format_stats_records_json(const std::vector<core::RetargetStats>& records);
 // Reads it back; errors as parse_stats_json's, the key path naming the record
 // ("records[3].retarget.flags.sliding.share").

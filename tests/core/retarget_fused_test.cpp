@@ -131,10 +131,10 @@ TEST(RetargetFused, RetargetIntoReusesAResultAndMatchesRetarget) {
   const GlobalPoses source_poses = forward_kinematics(long_clip.skeleton, long_clip.motion);
   JointTracks source_tracks;
   std::vector<int> track_list = limb_vector_source_joints(legs);
-  EXPECT_EQ(track_list.size(), 6u);
+  EXPECT_EQ(track_list.size(), 8u);  // hips, ankles, toe tips, knees
   track_list.insert(track_list.begin(), long_clip.skeleton.find("Head"));
   gather_tracks(source_poses, track_list, &source_tracks);
-  ASSERT_EQ(source_tracks.num_slots(), 7);
+  ASSERT_EQ(source_tracks.num_slots(), 9);
   LimbVectorSource from_poses, from_tracks;
   prepare_limb_vector_source(long_clip, legs, source_poses, &from_poses);
   prepare_limb_vector_source(long_clip, legs, source_tracks, &from_tracks);

@@ -29,6 +29,11 @@ struct WalkParams {
   double hip_height_m = 0.90;       // hip joints' height
   double ankle_height_m = 0.08;     // planted ankle height
   double swing_lift_m = 0.10;
+  // A planted foot that skates: during stance the ankle slides forward (+Z) at this speed,
+  // centred on the planted position, and the foot turns about +Y from -twist to +twist
+  // (back again during swing). 0: planted feet exactly still.
+  double stance_slide_m_s = 0.0;
+  double stance_twist_rad = 0.0;
 };
 
 inline constexpr double kPelvisDrop = 0.05;  // hip joints sit this far below the root
@@ -92,10 +97,27 @@ inline Eigen::Vector3d ankle_target(const WalkParams& p, int side, double t) {
   const double stride = p.speed_m_s * p.cycle_s;
   const double planted_z = stride * (c - offset + p.stance_fraction / 2.0);
   const double x = (side == 0 ? 1.0 : -1.0) * kHipHalfWidth;
-  if (phase < p.stance_fraction) return Eigen::Vector3d(x, p.ankle_height_m, planted_z);
+  const double slide = 0.5 * p.stance_slide_m_s * p.stance_fraction * p.cycle_s;  // half the stance's slide
+  if (phase < p.stance_fraction) {
+    const double z = p.stance_slide_m_s == 0.0
+                         ? planted_z
+                         : planted_z + p.stance_slide_m_s * (phase - 0.5 * p.stance_fraction) * p.cycle_s;
+    return Eigen::Vector3d(x, p.ankle_height_m, z);
+  }
   const double s = (phase - p.stance_fraction) / (1.0 - p.stance_fraction);
   const double smooth = s * s * (3.0 - 2.0 * s);
-  return Eigen::Vector3d(x, p.ankle_height_m + p.swing_lift_m * std::sin(core::kPi * s), planted_z + stride * smooth);
+  return Eigen::Vector3d(x, p.ankle_height_m + p.swing_lift_m * std::sin(core::kPi * s),
+                         planted_z + slide + (stride - 2.0 * slide) * smooth);
+}
+
+// The foot's turn about +Y of a side at time t (stance_twist_rad).
+inline double foot_twist(const WalkParams& p, int side, double t) {
+  if (p.stance_twist_rad == 0.0) return 0.0;
+  const double u = t / p.cycle_s + (side == 0 ? 0.0 : 0.5);
+  const double phase = u - std::floor(u);
+  if (phase < p.stance_fraction) return p.stance_twist_rad * (2.0 * phase / p.stance_fraction - 1.0);
+  const double s = (phase - p.stance_fraction) / (1.0 - p.stance_fraction);
+  return p.stance_twist_rad * (1.0 - 2.0 * s * s * (3.0 - 2.0 * s));
 }
 
 inline Walk make_walk(const WalkParams& p = {}) {
@@ -126,6 +148,9 @@ inline Walk make_walk(const WalkParams& p = {}) {
       w.motion.rotation(f, leg.hip) = Eigen::AngleAxisd(-(phi + beta), x_axis);
       w.motion.rotation(f, leg.knee) = Eigen::AngleAxisd(beta + gamma, x_axis);
       w.motion.rotation(f, leg.ankle) = Eigen::AngleAxisd(phi - gamma, x_axis);  // foot flat
+      if (const double twist = foot_twist(p, side, t); twist != 0.0) {
+        w.motion.rotation(f, leg.ankle) = w.motion.rotation(f, leg.ankle) * Eigen::AngleAxisd(twist, Eigen::Vector3d::UnitY());
+      }
     }
   }
   return w;

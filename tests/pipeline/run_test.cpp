@@ -291,7 +291,7 @@ TEST(Run, AnIncrementalReRunConvertsAgainAClipWhoseClipJsonHasAnotherSchemaVersi
   const std::string summary1 = read_text(out / "summary.csv");
   const fs::path clip_json = out / "good/07_12/clip.json";
   json entry = json::parse(read_text(clip_json));
-  ASSERT_EQ(entry["schema_version"], 1) << entry.dump(1);
+  ASSERT_EQ(entry["schema_version"], 2) << entry.dump(1);
   entry["schema_version"] = 0;
   write_text(clip_json, entry.dump(1) + "\n");
   ASSERT_EQ(run_footfall("'" + cfg.string() + "'", &output), 0) << output;
@@ -300,7 +300,7 @@ TEST(Run, AnIncrementalReRunConvertsAgainAClipWhoseClipJsonHasAnotherSchemaVersi
   for (const json& c : manifest["clips"]) status[c["id"]] = c["status"];
   EXPECT_EQ(status["good/07_12"], "converted");
   EXPECT_EQ(status["good/02_03"], "skipped (up to date)");
-  EXPECT_EQ(json::parse(read_text(clip_json))["schema_version"], 1);
+  EXPECT_EQ(json::parse(read_text(clip_json))["schema_version"], 2);
   EXPECT_EQ(read_text(out / "summary.csv"), summary1);
   fs::remove_all(corpus.parent_path());
 }

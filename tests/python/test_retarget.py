@@ -95,8 +95,20 @@ def test_a_skeleton_file_target(walk):
                                    np.linalg.norm(file_offsets[bones], axis=1), atol=1e-12)
 
 
+def test_contact_lock_is_selected_by_its_name_and_moves_only_feet_in_the_ground_plane(walk):
+    limb = footfall.retarget(walk, "paper-table1")
+    lock = footfall.retarget(walk, "paper-table1", method="contact-lock")
+    assert lock.method == "contact-lock"
+    # The root is limb-vector's; heights of the feet too; the feet move in x and z.
+    np.testing.assert_array_equal(lock.translations[:, 0], limb.translations[:, 0])
+    legs = walk.legs
+    feet = [legs[side][point] for side in ("left", "right") for point in ("ankle", "toe")]
+    np.testing.assert_allclose(lock.positions[:, feet, 1], limb.positions[:, feet, 1], atol=1e-9)
+    assert np.abs(lock.positions[:, feet] - limb.positions[:, feet]).max() > 1e-4
+
+
 def test_names_come_from_core():
-    assert footfall.METHODS == ("copy", "root-scale", "limb-vector")
+    assert footfall.METHODS == ("copy", "root-scale", "limb-vector", "contact-lock")
     assert footfall.GROUND_MATCHES == ("paper", "robust")
     assert "thigh" in footfall.SEGMENTS and "uniform" in footfall.SEGMENTS
 
@@ -110,7 +122,7 @@ def test_names_come_from_core():
         ({"thigh": 11}, {}, "target['thigh']:"),
         ({"thigh": "0.2x"}, {}, "target['thigh']:"),
         ({"thigh": {"factor": 1, "length_m": 1}}, {}, "target['thigh']: expected a factor"),
-        ("uniform-60", {"method": "ik"}, "method: expected one of copy, root-scale, limb-vector, got 'ik'"),
+        ("uniform-60", {"method": "ik"}, "method: expected one of copy, root-scale, limb-vector, contact-lock, got 'ik'"),
         ("uniform-60", {"ground_match": "min"}, "ground_match: expected one of paper, robust"),
         ("uniform-60", {"ground_height_m": float("nan")}, ""),
         ("no/such/target.bvh", {}, "no/such/target.bvh"),

@@ -139,7 +139,7 @@ static const Registrar kRetarget{
       sub.add_option("--target", args->target, target_help())->required();
       sub.add_option("--method", args->method,
                      "copy (rotations only), root-scale (+ root path x scale), limb-vector (all six steps; "
-                     "default)");
+                     "default), contact-lock (limb-vector with planted feet held still; docs/method.md)");
       sub.add_option("--ground-match", args->ground_match,
                      "Step f (Eq. 6): robust (match the 5th percentile of the lowest toe height; default) or "
                      "paper (match the minimum over the clip)");

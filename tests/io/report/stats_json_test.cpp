@@ -30,7 +30,8 @@ core::MetricsSummary metrics(double base) {
   m.floating_m = {static_cast<int>(base) + 9, base + 0.091, base + 0.092, base + 0.093};
   m.sliding_m_s = {static_cast<int>(base) + 10, base + 0.101, base + 0.102, base + 0.103};
   m.drift_m = {static_cast<int>(base) + 11, base + 0.111, base + 0.112, base + 0.113};
-  m.published = {base + 0.121, base + 0.122, base + 0.123, base + 0.124, base + 0.125};
+  m.published = {base + 0.121, base + 0.122, base + 0.123, base + 0.124, base + 0.125,
+                 base + 0.126, base + 0.127, base + 0.128};
   m.root_path_ratio = base + 0.131;
   m.foot_path_ratio = base + 0.132;
   m.contact_frames = {static_cast<int>(base) + 14, static_cast<int>(base) + 15};
@@ -50,7 +51,7 @@ core::RetargetStats sample_stats() {
   s.target_leg_m = 0.728;
   s.source = metrics(100.0);
   s.retarget = metrics(200.0);
-  s.invariants = {300, 301, 302, 303.1, 303.2, 303.3, 303.4, 303.5, 303.6, 303.7, 303.8};
+  s.invariants = {300, 301, 302, 303.1, 303.2, 303.3, 303.4, 303.5, 303.6, 303.7, 303.8, 303.91, 303.92, 303.93, 303.94};
   return s;
 }
 
@@ -87,7 +88,10 @@ TEST(StatsJson, WritesEveryFieldUnderItsDocumentedKey) {
                                   {"penetrate_mm", 200.122},
                                   {"float_mm", 200.123},
                                   {"skate_mm", 200.124},
-                                  {"phys_err_mm", 200.125}}));
+                                  {"phys_err_mm", 200.125},
+                                  {"foot_skating_ratio_leg_scaled", 200.126},
+                                  {"skate_leg_scaled_mm", 200.127},
+                                  {"skate_planted_leg_scaled_mm", 200.128}}));
   EXPECT_EQ(r["root_path_ratio"], 200.131);
   EXPECT_EQ(r["foot_path_ratio"], 200.132);
   EXPECT_EQ(r["contact_frames"], json({{"left", 214}, {"right", 215}}));
@@ -102,10 +106,36 @@ TEST(StatsJson, WritesEveryFieldUnderItsDocumentedKey) {
                                    {"mean_foot_orientation_error_deg", 303.5},
                                    {"max_direction_error_all_deg", 303.6},
                                    {"source_min_toe_height_m", 303.7},
-                                   {"target_min_toe_height_m", 303.8}}));
-  // Nothing else: 16 top-level keys, 9 per metrics object.
+                                   {"target_min_toe_height_m", 303.8},
+                                   {"source_knee_peak_acceleration_deg_s2", 303.91},
+                                   {"source_knee_p99_acceleration_deg_s2", 303.92},
+                                   {"target_knee_peak_acceleration_deg_s2", 303.93},
+                                   {"target_knee_p99_acceleration_deg_s2", 303.94}}));
+  // Nothing else: 16 top-level keys (no `lock` for limb-vector), 9 per metrics object.
   EXPECT_EQ(j.size(), 16u) << j.dump(1);
   EXPECT_EQ(r.size(), 9u) << r.dump(1);
+}
+
+TEST(StatsJson, ContactLockRecordsTheLockAndReadsItBack) {
+  core::RetargetStats s = sample_stats();
+  s.method = core::RetargetMethod::ContactLock;
+  s.lock = core::LockSummary{400, 401, 402, 403, 404.1, 404.2};
+  const std::string text = format_stats_json(s);
+  const json j = json::parse(text);
+  EXPECT_EQ(j["method"], "contact-lock");
+  EXPECT_EQ(j["lock"], json({{"leg_frames", 400},
+                             {"held_leg_frames", 401},
+                             {"released_frames", 402},
+                             {"released_leg_frames", 403},
+                             {"max_turn_deg", 404.1},
+                             {"p99_turn_deg", 404.2}}));
+  EXPECT_EQ(j.size(), 17u);
+  auto back = parse_stats_json(text, "stats.json");
+  ASSERT_TRUE(back.ok()) << core::format_error(back.error());
+  ASSERT_TRUE(back->lock.has_value());
+  EXPECT_EQ(back->lock->p99_turn_deg, 404.2);
+  EXPECT_EQ(back->method, core::RetargetMethod::ContactLock);
+  EXPECT_EQ(format_stats_json(*back), text);
 }
 
 TEST(StatsJson, ReadsBackWhatItWroteBitForBit) {

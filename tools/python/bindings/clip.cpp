@@ -277,7 +277,7 @@ target skeleton; read-only views, no copy), plus what the retargeting reports.
           "The target as given: a spec, a skeleton file, or the canonical spec of a segments dict.")
       .def_property_readonly(
           "method", [](const ResultHandle& r) { return text(core::method_name(r.data->options.method)); },
-          "The method: 'copy', 'root-scale' or 'limb-vector'.")
+          "The method: 'copy', 'root-scale', 'limb-vector' or 'contact-lock'.")
       .def_property_readonly(
           "ground_match",
           [](const ResultHandle& r) { return text(core::ground_match_name(r.data->options.ground_match)); },
