@@ -252,5 +252,34 @@ TEST(Summarise, GivesMeanNinetyNinthPercentileAndMax) {
   EXPECT_EQ(summarise(&empty).samples, 0);
 }
 
+// A planted toe that skates at 0.6 m/s, copied onto a body 0.6 x the size: the published
+// ratio (fixed 0.5 m/s) no longer sees the copy's 0.36 m/s, the leg-scaled one finds exactly
+// the source's ratio and 0.6 x its Skate.
+TEST(LegScaledSkating, AUniformlyScaledCopyHasTheSourcesRatioAndScaledSkate) {
+  test::WalkParams p;
+  p.stance_slide_m_s = 0.6;
+  p.ankle_height_m = 0.05;  // toes on the floor when planted
+  p.hip_height_m = 0.87;
+  const test::Walk w = test::make_walk(p);
+  const GlobalPoses src = forward_kinematics(w.skeleton, w.motion);
+  const double dt = w.motion.frame_time_s;
+  const ClipMetrics source = measure_source(src, dt, w.legs, 0.0);
+  const PublishedMeasures& s = source.published;
+  EXPECT_GT(s.foot_skating_ratio, 0.2);
+  EXPECT_GT(s.skate_mm, 1.0);
+  EXPECT_EQ(s.foot_skating_ratio_leg_scaled, s.foot_skating_ratio);
+  EXPECT_EQ(s.skate_leg_scaled_mm, s.skate_mm);
+  const Skeleton small = test::walk_skeleton(0.6 * p.thigh_m, 0.6 * p.shin_m, 0.6, 0.6);
+  const GlobalPoses dst = test::retarget_copy(w, small, 0.6);
+  RetargetReference ref;
+  ref.scale = 0.6;
+  const ClipMetrics m =
+      measure_retarget(src, source.contacts, dst, dt, pelvis_joint(w.skeleton, w.legs), ref);
+  EXPECT_NEAR(m.published.foot_skating_ratio_leg_scaled, s.foot_skating_ratio, 1e-12);
+  EXPECT_NEAR(m.published.skate_leg_scaled_mm, 0.6 * s.skate_mm, 1e-9);
+  EXPECT_NEAR(m.published.skate_planted_leg_scaled_mm, 0.6 * s.skate_planted_leg_scaled_mm, 1e-9);
+  EXPECT_LT(m.published.foot_skating_ratio, 0.5 * s.foot_skating_ratio);
+}
+
 }  // namespace
 }  // namespace footfall::core

@@ -4,6 +4,7 @@
 
 #include "core/kinematics.h"
 #include "core/proportions.h"
+#include "core/rotation.h"
 #include "tests/core/synthetic_humanoid.h"
 #include "tests/test_support.h"
 
@@ -192,6 +193,35 @@ TEST(RetargetInvariants, CountUnreachableLegFramesAsTheResultFlaggedThem) {
   EXPECT_EQ(inv.summary.unreachable_frames, r->unreachable_frames);
   // Clamped frames keep the direction; only the length ratio departs from scale.
   EXPECT_LT(inv.summary.max_direction_error_all_deg, 1e-6);
+}
+
+// The knees turning about a fixed axis by theta(t) = a t^2 / 2: angular acceleration a in every
+// frame, source and (copied) target alike; a target whose knees stay put has none.
+TEST(RetargetInvariants, KneeAngularAccelerationIsTheSecondDifferenceOfTheKneesTurn) {
+  Clip clip = make_walk_clip(60);
+  const LegChains legs = humanoid_legs(clip.skeleton);
+  const double a = 40.0;  // rad/s^2
+  const double dt = clip.motion.frame_time_s;
+  for (int f = 0; f < clip.motion.num_frames; ++f) {
+    const double t = f * dt;
+    for (const LegChain& leg : legs.legs) {
+      clip.motion.rotation(f, leg.knee) = Eigen::AngleAxisd(0.5 * a * t * t, Eigen::Vector3d::UnitX());
+    }
+  }
+  RetargetOptions copy;
+  copy.method = RetargetMethod::Copy;
+  auto r = retarget(clip, legs, clip.skeleton, copy);
+  ASSERT_TRUE(r.ok());
+  const InvariantSummary s = measure_invariants(clip, legs, *r).summary;
+  EXPECT_NEAR(s.source_knee_peak_acceleration_deg_s2, rad_to_deg(a), 1e-4 * rad_to_deg(a));
+  EXPECT_NEAR(s.source_knee_p99_acceleration_deg_s2, rad_to_deg(a), 1e-4 * rad_to_deg(a));
+  EXPECT_NEAR(s.target_knee_peak_acceleration_deg_s2, rad_to_deg(a), 1e-4 * rad_to_deg(a));
+  for (int f = 0; f < r->motion.num_frames; ++f) {
+    for (const LegChain& leg : legs.legs) r->motion.rotation(f, leg.knee) = Eigen::Quaterniond::Identity();
+  }
+  const InvariantSummary still = measure_invariants(clip, legs, *r).summary;
+  EXPECT_LT(still.target_knee_peak_acceleration_deg_s2, 1e-6);
+  EXPECT_NEAR(still.source_knee_peak_acceleration_deg_s2, rad_to_deg(a), 1e-4 * rad_to_deg(a));
 }
 
 }  // namespace

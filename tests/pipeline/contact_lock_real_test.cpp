@@ -133,8 +133,12 @@ TEST(ContactLockRealData, DISABLED_MeetsTheIssueFigures) {
     SCOPED_TRACE(id);
     const Runs& r = runs(id);
     const core::ClipMetrics& lock = r.lock.metrics;
-    if (r.source_skate_mm > 0.0) EXPECT_LE(lock.published.skate_leg_scaled_mm, 0.5 * r.source_skate_mm);
-    if (r.source_ratio > 0.0) EXPECT_LE(lock.published.foot_skating_ratio_leg_scaled, 0.5 * r.source_ratio);
+    if (r.source_skate_mm > 0.0) {
+      EXPECT_LE(lock.published.skate_leg_scaled_mm, 0.5 * r.source_skate_mm);
+    }
+    if (r.source_ratio > 0.0) {
+      EXPECT_LE(lock.published.foot_skating_ratio_leg_scaled, 0.5 * r.source_ratio);
+    }
     EXPECT_LE(lock.distorted.share, 0.01);
     EXPECT_LE(max_penetration_gain_m(r), 0.01);
     const core::InvariantSummary& s = r.lock.invariants.summary;
