@@ -24,6 +24,11 @@
 //                          what each further target of a clip costs.
 //   LimbVectorMetricsFresh the same by the allocating calls: retarget + full forward_kinematics +
 //                          measure_retarget (the simple way to write it).
+//   LimbVectorFastPath     retarget_into as the run calls it (pipeline/convert_stage.cpp): source side
+//                          prepared once with the contact phases, caller-owned buffers, the metric
+//                          joints' tracks returned.
+//   ContactLockFastPath    the same with method contact-lock: its cost per frame against
+//                          LimbVectorFastPath (counter locked%: frames with a lock).
 //   SourceSetup            that once-per-clip work: FK of the source + detect_contacts.
 //   Targets8Metrics        one clip to 8 seeded random bodies per iteration, the per-clip source
 //                          work (FK, contacts, gather_tracks, prepare_limb_vector_source) inside the
@@ -36,6 +41,7 @@
 //   frames         frames per iteration (x targets)
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -320,6 +326,37 @@ void BM_Targets8Metrics(benchmark::State& state) {
   set_counters(state, static_cast<double>(x.clip.motion.num_frames) * kTargets);
 }
 
+// Contact-lock against limb-vector on the run's fast path (pipeline/convert_stage.cpp): the
+// source side prepared once with the contact phases the pipeline sets from its contacts,
+// caller-owned buffers, and the tracks of the joints the metrics read.
+void fast_path(benchmark::State& state, core::RetargetMethod method) {
+  const Data& d = data();
+  const Tiled& x = d.at(static_cast<int>(state.range(0)));
+  core::LimbVectorSource prepared;
+  core::prepare_limb_vector_source(x.clip, d.loaded.legs, x.tracks, &prepared);
+  core::set_contact_phases(x.contacts, &prepared);
+  core::RetargetResult result;
+  core::RetargetScratch scratch;
+  core::JointTracks tracks;
+  const core::RetargetOptions o = options(method);
+  const auto once = [&] {
+    return core::retarget_into(x.clip, d.loaded.legs, d.target, o, &result, &scratch, &prepared, d.metric_joints,
+                               &tracks)
+        .ok();
+  };
+  if (!once()) state.SkipWithError("retarget failed");  // warm
+  for (auto _ : state) {
+    if (!once()) state.SkipWithError("retarget failed");
+    benchmark::DoNotOptimize(result.motion.rotations.data());
+  }
+  set_counters(state, x.clip.motion.num_frames);
+  int locked = 0;
+  for (const auto& frame : result.legs) locked += (frame[0].lock_weight > 0.0 || frame[1].lock_weight > 0.0) ? 1 : 0;
+  state.counters["locked%"] = 100.0 * locked / std::max(1, x.clip.motion.num_frames);
+}
+void BM_LimbVectorFastPath(benchmark::State& state) { fast_path(state, core::RetargetMethod::LimbVector); }
+void BM_ContactLockFastPath(benchmark::State& state) { fast_path(state, core::RetargetMethod::ContactLock); }
+
 void tiles(benchmark::internal::Benchmark* b) {
   for (int t = 1; t <= kMaxTiles; t *= 2) b->Arg(t);
 }
@@ -335,6 +372,8 @@ BENCHMARK(BM_LimbVectorMetricsFresh)->Apply(tiles);
 BENCHMARK(BM_LimbVectorMetrics)->Name("Fixed/LimbVectorMetrics")->Arg(1)->Iterations(10);
 BENCHMARK(BM_LimbVectorMetricsFresh)->Name("Fixed/LimbVectorMetricsFresh")->Arg(1)->Iterations(10);
 BENCHMARK(BM_Targets8Metrics)->Name("Fixed/Targets8Metrics")->Arg(1)->Iterations(10);
+BENCHMARK(BM_LimbVectorFastPath)->Arg(1)->Arg(64);
+BENCHMARK(BM_ContactLockFastPath)->Arg(1)->Arg(64);
 BENCHMARK(BM_SourceSetup)->Arg(1)->Arg(64);
 BENCHMARK(BM_Targets8Metrics)->Arg(1)->Arg(64);
 
