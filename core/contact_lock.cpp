@@ -218,28 +218,27 @@ int contact_lock_pass(const Skeleton& target, const LegChains& legs, const std::
       for (int f = begin; f < end; ++f) sum += value(f);
       return Eigen::Vector2d(sum / static_cast<double>(end - begin));
     };
+    // A point held at its phase's mean position (x, z): value(f) its limb-vector position,
+    // its lock's weight and move in LockFrame::*weight and ::*move.
+    const auto add_point_lock = [&](const std::vector<ContactPhase>& list, const auto& value, double LockFrame::*weight,
+                                    Eigen::Vector2d LockFrame::*move) {
+      add_lock(
+          list, frames, blend_frames, Eigen::Vector2d(Eigen::Vector2d::Zero()),
+          [&](int begin, int end) { return mean_of(begin, end, value); },
+          [&](int f, const Eigen::Vector2d& held) { return Eigen::Vector2d(held - value(f)); },
+          [&](int f, double w, const Eigen::Vector2d& step) {
+            at(f).*weight += w;
+            at(f).*move += step;
+          });
+    };
     const auto ankle_xz = [&](int f) { return horizontal(at(f).ankle_m); };
-    add_lock(
-        phases[side].heel, frames, blend_frames, Eigen::Vector2d(Eigen::Vector2d::Zero()),
-        [&](int begin, int end) { return mean_of(begin, end, ankle_xz); },
-        [&](int f, const Eigen::Vector2d& held) { return Eigen::Vector2d(held - ankle_xz(f)); },
-        [&](int f, double w, const Eigen::Vector2d& move) {
-          at(f).heel_weight += w;
-          at(f).heel_move_m += move;
-        });
+    add_point_lock(phases[side].heel, ankle_xz, &LockFrame::heel_weight, &LockFrame::heel_move_m);
     // Toe: at the phase's mean position after the yaw.
     if (toe[side] >= 0) {
       const auto toe_xz = [&](int f) {
         return Eigen::Vector2d(ankle_xz(f) + turned(horizontal(at(f).foot_m), at(f).yaw_rad));
       };
-      add_lock(
-          phases[side].toe, frames, blend_frames, Eigen::Vector2d(Eigen::Vector2d::Zero()),
-          [&](int begin, int end) { return mean_of(begin, end, toe_xz); },
-          [&](int f, const Eigen::Vector2d& held) { return Eigen::Vector2d(held - toe_xz(f)); },
-          [&](int f, double w, const Eigen::Vector2d& move) {
-            at(f).toe_weight += w;
-            at(f).toe_move_m += move;
-          });
+      add_point_lock(phases[side].toe, toe_xz, &LockFrame::toe_weight, &LockFrame::toe_move_m);
     }
     // The ankle's move: both locks combined.
     for (int f = 0; f < frames; ++f) {
@@ -273,25 +272,8 @@ int contact_lock_pass(const Skeleton& target, const LegChains& legs, const std::
       const int p = target.joints[hip].parent;
       Eigen::Quaterniond hip_local = q[leg.hip], knee_local = q[leg.knee];
       if (l[side].shift_m.x() != 0.0 || l[side].shift_m.y() != 0.0) {
-        LegPose pose;
-        pose.hip_world_m = pos[hip];
-        pose.knee_world_m = pos[knee];
-        pose.ankle_world_m = pos[ankle];
-        pose.hip_global = rot[hip];
-        pose.knee_global = rot[knee];
-        struct Hint {
-          HingeHints* hints;
-          size_t side;
-          const Eigen::Quaterniond* hip_rot;
-        } hint{hinge, side, &rot[hip]};
         const auto solve = [&](const Eigen::Vector3d& goal) {
-          return solve_leg_ik(
-              pose, goal,
-              [](void* context) {
-                Hint& h = *static_cast<Hint*>(context);
-                return Eigen::Vector3d(*h.hip_rot * (*h.hints)[h.side]);
-              },
-              &hint);
+          return solve_target_leg(leg, side, hinge, pos.data(), rot.data(), goal);
         };
         const Eigen::Vector3d move(l[side].shift_m.x(), 0.0, l[side].shift_m.y());
         LegIkResult ik = solve(pos[ankle] + move);

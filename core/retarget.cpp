@@ -119,29 +119,10 @@ LegFrameState solve_leg_frame(const Skeleton& target, const LegChain& leg, size_
                               HingeHints& hinge_local, const Eigen::Vector3d& leg_vector_src,
                               const Eigen::Vector3d* tgt_pos, const Eigen::Quaterniond* tgt_rot,
                               Eigen::Quaterniond* q) {
-  const size_t hip = static_cast<size_t>(leg.hip), knee = static_cast<size_t>(leg.knee),
-               ankle = static_cast<size_t>(leg.ankle);
+  const size_t hip = static_cast<size_t>(leg.hip), knee = static_cast<size_t>(leg.knee);
   // Eq. 3: the target leg vector has the source's direction and scale times its length.
   const Eigen::Vector3d target_ankle = tgt_pos[hip] + scale * leg_vector_src;
-  LegPose pose;
-  pose.hip_world_m = tgt_pos[hip];
-  pose.knee_world_m = tgt_pos[knee];
-  pose.ankle_world_m = tgt_pos[ankle];
-  pose.hip_global = tgt_rot[hip];
-  pose.knee_global = tgt_rot[knee];
-  // The hint in world space, computed only if the solver reads it (a straight leg).
-  struct Hint {
-    HingeHints* hints;
-    size_t side;
-    const Eigen::Quaterniond* hip_rot;
-  } hint{&hinge_local, side, &tgt_rot[hip]};
-  const LegIkResult ik = solve_leg_ik(
-      pose, target_ankle,
-      [](void* context) {
-        Hint& h = *static_cast<Hint*>(context);
-        return Eigen::Vector3d(*h.hip_rot * (*h.hints)[h.side]);
-      },
-      &hint);
+  const LegIkResult ik = solve_target_leg(leg, side, &hinge_local, tgt_pos, tgt_rot, target_ankle);
   const int parent = target.joints[hip].parent;
   const Eigen::Quaterniond parent_rot =
       parent >= 0 ? tgt_rot[static_cast<size_t>(parent)] : Eigen::Quaterniond::Identity();

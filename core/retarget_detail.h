@@ -17,6 +17,7 @@
 #include "core/error.h"
 #include "core/kinematics.h"
 #include "core/leg_chain.h"
+#include "core/leg_ik.h"
 #include "core/motion.h"
 #include "core/retarget.h"
 #include "core/skeleton.h"
@@ -124,6 +125,34 @@ class HingeHints {
   bool ready_ = false;
   std::array<Eigen::Vector3d, 2> value_{};
 };
+
+// solve_leg_ik for one leg of the target in one frame, from its globals pos / rot (a
+// closure holding the leg) towards goal; the straight-leg hint comes from hinge (read only
+// if the solver asks for it).
+inline LegIkResult solve_target_leg(const LegChain& leg, size_t side, HingeHints* hinge, const Eigen::Vector3d* pos,
+                                    const Eigen::Quaterniond* rot, const Eigen::Vector3d& goal) {
+  const size_t hip = static_cast<size_t>(leg.hip), knee = static_cast<size_t>(leg.knee),
+               ankle = static_cast<size_t>(leg.ankle);
+  LegPose pose;
+  pose.hip_world_m = pos[hip];
+  pose.knee_world_m = pos[knee];
+  pose.ankle_world_m = pos[ankle];
+  pose.hip_global = rot[hip];
+  pose.knee_global = rot[knee];
+  // The hint in world space, computed only if the solver reads it (a straight leg).
+  struct Hint {
+    HingeHints* hints;
+    size_t side;
+    const Eigen::Quaterniond* hip_rot;
+  } hint{hinge, side, &rot[hip]};
+  return solve_leg_ik(
+      pose, goal,
+      [](void* context) {
+        Hint& h = *static_cast<Hint*>(context);
+        return Eigen::Vector3d(*h.hip_rot * (*h.hints)[h.side]);
+      },
+      &hint);
+}
 
 // ContactLock's pass over a limb-vector result in *motion (core/contact_lock.cpp; retarget.h,
 // "contact-lock"): moves the legs in the frames of `phases`, sets the lock fields of

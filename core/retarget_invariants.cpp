@@ -108,20 +108,15 @@ void measure(const LegChains& legs, const RetargetResult& result, int frames, do
   }
   std::vector<double> samples;
   const double dt = result.motion.frame_time_s;
-  const std::array<double, 2> src_knee = knee_acceleration_deg_s2(
-      frames, dt,
-      [&](int f, size_t side) {
-        const LegChain& leg = legs.legs[side];
-        return Eigen::Quaterniond(src_rot(f, leg.hip).conjugate() * src_rot(f, leg.knee));
-      },
-      &samples);
-  const std::array<double, 2> tgt_knee = knee_acceleration_deg_s2(
-      frames, dt,
-      [&](int f, size_t side) {
-        const LegChain& leg = legs.legs[side];
-        return Eigen::Quaterniond(tgt_rot(f, leg.hip).conjugate() * tgt_rot(f, leg.knee));
-      },
-      &samples);
+  // The knee's rotation relative to its parent, the hip joint, from globals rot(f, joint).
+  const auto knee_local = [&](const auto& rot) {
+    return [&legs, &rot](int f, size_t side) {
+      const LegChain& leg = legs.legs[side];
+      return Eigen::Quaterniond(rot(f, leg.hip).conjugate() * rot(f, leg.knee));
+    };
+  };
+  const std::array<double, 2> src_knee = knee_acceleration_deg_s2(frames, dt, knee_local(src_rot), &samples);
+  const std::array<double, 2> tgt_knee = knee_acceleration_deg_s2(frames, dt, knee_local(tgt_rot), &samples);
   s.source_knee_peak_acceleration_deg_s2 = src_knee[0];
   s.source_knee_p99_acceleration_deg_s2 = src_knee[1];
   s.target_knee_peak_acceleration_deg_s2 = tgt_knee[0];
