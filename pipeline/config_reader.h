@@ -231,6 +231,10 @@ inline void list_roles(const std::string& path, std::vector<std::string>& out) {
 // The input sections' tables (config_schema_inputs.cpp).
 std::span<const Field<InputsConfig>> inputs_fields();
 std::span<const Field<NormaliseConfig>> normalise_fields();
+// The outputs, run and limits tables (config_schema_outputs.cpp).
+std::span<const Field<OutputsConfig>> outputs_fields();
+std::span<const Field<RunOptions>> run_fields();
+std::span<const Field<LimitsConfig>> limits_fields();
 
 // The config as YAML through yaml-cpp's emitter; with_paths = false is the fingerprint's
 // form (root paths ".", no outputs.dir, no run section).
