@@ -207,10 +207,10 @@ core::Result<std::string> deflate_zip_parts(const std::string& path, std::string
       raw.clear();
       for (int line = y; line < std::min(y + lines, dw.max.y + 1); ++line) {
         exr_chunk_info_t chunk;
-        if ((rv = exr_read_scanline_chunk_info(reader.get(), p, line, &chunk)) != EXR_ERR_SUCCESS ||
-            chunk.packed_size != chunk.unpacked_size) {
+        if ((rv = exr_read_scanline_chunk_info(reader.get(), p, line, &chunk)) != EXR_ERR_SUCCESS) {
           return fail("re-reading the uncompressed file: " + core_message(rv));
         }
+        if (chunk.packed_size != chunk.unpacked_size) return fail("a chunk of the uncompressed file is compressed");
         const size_t at = raw.size();
         raw.resize(at + chunk.packed_size);
         if ((rv = exr_read_chunk(reader.get(), p, &chunk, raw.data() + at)) != EXR_ERR_SUCCESS) {
